@@ -60,6 +60,24 @@ def test_linear_metrics_match_the_matrix_exponential_reference(zeta: float) -> N
         assert ss.x0[i] == pytest.approx(r.x0, rel=1e-11, abs=0)
 
 
+def test_linear_extrema_on_a_dense_speed_grid() -> None:
+    # Found by the in-contact backlash cross-check (tests/test_backlash_contact.py): at
+    # 1.3706 ω_n/z1 the mesh-force maximum lies inside one sampling step together with a
+    # minimum (a slow swing with a faster small ripple on it), the refinement bracket saw f'
+    # of the same sign at both ends and gave up: F_max was 1.8 N (4e-4) low. The bracket is
+    # now scanned for such pairs. Reference: expm of the augmented system (Brent-refined
+    # extrema); abs 1e-11 F as in the test above.
+    m = KuboMesh(**COMMON)
+    grid = np.concatenate([np.linspace(0.3, 1.6, 27), [1.3705882352941179]]) * WN / Z1
+    ss = steady_state(m, grid)
+    F = m.mesh_force
+    for i, sp in enumerate(grid):
+        r = expm_reference.of_model(m, float(sp))
+        assert ss.max_mesh_force[i] == pytest.approx(r.f_max, abs=1e-11 * F), sp
+        assert ss.min_mesh_force[i] == pytest.approx(r.f_min, abs=1e-11 * F), sp
+        assert ss.peak_to_peak[i] == pytest.approx(r.x_max - r.x_min, rel=1e-11, abs=0), sp
+
+
 @pytest.mark.parametrize(
     ("zeta", "ratio"), [(0.05, 20.0), (0.05, 40.0), (3.0, 4.0), (40.0, 0.21), (40.0, 4.0)]
 )

@@ -737,6 +737,18 @@ def _force(r: int, K: float, b: float, c: float, x: float, v: float, e: float) -
 
 
 @nb.njit(cache=True)
+def scales(K: np.ndarray, F: float, b: float, amp: np.ndarray, wfast: float) -> tuple[float, float]:
+    """(x, v) scales of the convergence test: b + F/K_max + Σ|a_k|, times wfast for v."""
+    Kmax = 0.0
+    for j in range(K.size):
+        Kmax = max(Kmax, K[j])
+    sx = b + abs(F) / Kmax
+    for k in range(amp.size):
+        sx += abs(amp[k])
+    return sx, sx * wfast
+
+
+@nb.njit(cache=True)
 def _shoot(
     M: float,
     c: float,
@@ -807,17 +819,11 @@ def backlash_point(
     0 period-1 (shooting converged, stable); 1 period-1 by marching; 2..8 subharmonic order;
     9 period-1 of an undamped mesh (neutrally stable); −1 not settled within *max_periods*."""
     hre, him, wfast = contact_amplitudes(K, M, c, rate, amp, nu, ph)
-    Kmax = 0.0
-    for j in range(K.size):
-        Kmax = max(Kmax, K[j])
     dummy = np.zeros(11)
     # runtime flags, not literals: numba would compile _period once per literal value
     marching = max_periods < 0
     recording = max_periods >= 0
-    scale_x = b + abs(F) / Kmax
-    for k in range(nu.size):
-        scale_x += abs(amp[k])
-    scale_v = scale_x * wfast
+    scale_x, scale_v = scales(K, F, b, amp, wfast)
     x, v = x_init, v_init
     hist_x = np.zeros(9)
     hist_v = np.zeros(9)
@@ -968,43 +974,3 @@ def orbit(
     out[13] = acc[9] / order
     out[14] = ncross
     out[15] = order
-
-
-_SWEEP_SIG = (
-    "void(f8, f8, f8, f8, f8[::1], f8[::1], f8[::1], f8[::1], f8, f8[::1], f8[::1], f8[::1], "
-    "f8, f8, i8, f8, f8[:, ::1], f8[:, ::1], i8[::1])"
-)
-
-
-@nb.njit(_SWEEP_SIG, cache=True)
-def backlash_sweep(
-    M: float,
-    c: float,
-    F: float,
-    b: float,
-    rates: np.ndarray,
-    K: np.ndarray,
-    psi0: np.ndarray,
-    dpsi: np.ndarray,
-    e0: float,
-    amp: np.ndarray,
-    nu: np.ndarray,
-    ph: np.ndarray,
-    x_init: float,
-    v_init: float,
-    max_periods: int,
-    tol: float,
-    out: np.ndarray,
-    cross: np.ndarray,
-    status: np.ndarray,
-) -> None:
-    """:func:`backlash_point` at every mesh frequency of *rates* in order, each point started
-    from the previous steady state (continuation); out[i], cross[i] and status[i] per point."""
-    x, v = x_init, v_init
-    for i in range(rates.size):
-        status[i] = backlash_point(
-            M, c, F, b, rates[i], K, psi0, dpsi, e0, amp, nu, ph, x, v, max_periods, tol,
-            out[i], cross[i],
-        )  # fmt: skip
-        if math.isfinite(out[i, 8]):
-            x, v = out[i, 8], out[i, 9]

@@ -50,7 +50,13 @@ THETA = 0.8
 NTAYLOR = 20
 """Taylor coefficients c_0..c_19 about a sample: (0.8)^19/19! < 1e-18."""
 NROOT = 11
-"""Terms of the series used to locate a stationary point: (0.8)^11/11! ≈ 2e-9."""
+"""Terms of the series that locate the stationary points: (0.8)^11/11! ≈ 2e-9 of the
+bracket, which enters the value squared."""
+ILLINOIS = 4
+"""Illinois steps that locate the extremum of f' inside a scanned piece (see :func:`_refine`)."""
+NSCAN = 2
+"""Pieces of a refinement bracket scanned for stationary points (see :func:`_refine`): one
+sampling step each."""
 INV_FACT = np.array([1.0 / math.factorial(n) for n in range(NTAYLOR)])
 AMPLIFICATION = 30.0
 """Above this dynamic amplification S/|S − Mω_k² + icω_k| of a harmonic in a segment (a
@@ -91,6 +97,57 @@ def _integral_i(om: float, P: complex, T: float) -> complex:
 
 
 @nb.njit(cache=True, error_model="numpy")
+def _value(coef: np.ndarray, t: float) -> float:
+    """Σ coef[m] t^m (Horner)."""
+    p = 0.0
+    for m in range(coef.size - 1, -1, -1):
+        p = p * t + coef[m]
+    return p
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _slopes(coef: np.ndarray, n: int, t: float) -> tuple[float, float]:
+    """(p', p'') at t of p = Σ_{m<n} coef[m] t^m (Horner)."""
+    p1 = 0.0
+    p2 = 0.0
+    for m in range(n - 1, 0, -1):
+        p2 = p2 * t + p1
+        p1 = p1 * t + m * coef[m]
+    return p1, p2
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _stationary(
+    coef: np.ndarray, n: int, sign: float, a: float, b: float, qa: float, qb: float
+) -> float:
+    """The zero of sign·p' in [a, b] (p: the first n terms of *coef*), where it falls from
+    > 0 to <= 0: safeguarded Newton from the secant of sign·p' (its values qa, qb at the
+    ends), stopped at a step of 1e-9 of the bracket (the value is then
+    exact to round-off)."""
+    t = a - qa * (b - a) / (qb - qa) if qb != qa else 0.5 * (a + b)
+    if not (a < t < b):
+        t = 0.5 * (a + b)
+    stop = 1e-9 * (b - a)
+    for _ in range(60):
+        g, dg = _slopes(coef, n, t)
+        g *= sign
+        if g == 0.0:
+            break
+        if g > 0.0:
+            a = t
+        else:
+            b = t
+        tn = t - g / (sign * dg) if dg != 0.0 else 0.5 * (a + b)
+        if not (a < tn < b):
+            tn = 0.5 * (a + b)
+        step = abs(tn - t)
+        t = tn
+        if step <= stop or b - a <= stop:
+            break
+    return t
+
+
+@nb.njit(cache=True, error_model="numpy")
 def _refine(
     mode: int,
     sign: float,
@@ -113,23 +170,27 @@ def _refine(
 
     *Q* holds the harmonic phasors q_k e^{iω_k τ} at the sample, (xh, vh) the homogeneous
     state there. The Taylor coefficients of f about the sample come from the closed form
-    (harmonic k: (iω_k)^n; homogeneous: J^n y_h, J = [[0, 1], [−ω_j², −2σ]]); the maximum
-    is the largest of the end points and of the stationary point found by safeguarded
-    Newton on the series where f' changes sign. *re*, *im*, *coef* are work arrays.
+    (harmonic k: (iω_k)^n; homogeneous: J^n y_h, J = [[0, 1], [−ω_j², −2σ]]): NTAYLOR of
+    them, exact to round-off for |λδ| <= 0.8; the first NROOT locate the maxima.
+
+    The bracket is scanned in NSCAN pieces for every maximum of sign·f: where sign·f' falls
+    through zero, and where it keeps its sign over a piece but sign·f'' changes sign, at the
+    pair of stationary points that the extremum of f' may hide there (two zeros of f' need a
+    zero of f'' between them, Rolle). A slow swing with a faster small ripple on it can put
+    such a pair inside one sampling step. Returns −inf when the bracket holds no maximum (the
+    samples bound the extremum then). *re*, *im*, *coef* are work arrays.
     """
     off = 2 * mode  # F^{(n)} = −M ξ^{(n+2)}
     nt = coef.size
-    nr = min(NROOT, nt)
+    nr = NROOT
     nh = Q.size
     for k in range(nh):
         re[k] = Q[k].real
         im[k] = Q[k].imag
     x, v = xh, vh
     scale = -M if mode == 1 else 1.0
-    # the first nr coefficients (enough to locate a stationary point: its error θ^nr/nr! ≈
-    # 2e-9 of the bracket enters the value squared), the rest only if there is one
-    n = 0
-    for n in range(nr + off):
+    # all NTAYLOR coefficients (the values); the first NROOT locate the maxima
+    for n in range(nt + off):
         m = n - off
         if m >= 0:
             d = x
@@ -142,61 +203,51 @@ def _refine(
             re[k] = r
         x, v = v, -w2 * x - sig2 * v
     coef[0] += F if mode == 1 else a0
-    g_lo = 0.0
-    g_hi = 0.0
-    for n in range(nr - 1, 0, -1):
-        g_lo = g_lo * lo + n * coef[n]
-        g_hi = g_hi * hi + n * coef[n]
-    if (g_lo > 0.0) == (g_hi > 0.0):
-        return -math.inf  # no stationary point inside: the samples bound the extremum
-    # Newton from the stationary point of the parabola c0 + c1 δ + c2 δ², kept in the
-    # bracket; stop at a step of 1e-9 of it (the value is then exact to round-off)
-    a, b, ga = lo, hi, g_lo
-    t = -0.5 * coef[1] / coef[2] if coef[2] != 0.0 else 0.5 * (a + b)
-    if not (a < t < b):
-        t = 0.5 * (a + b)
-    stop = 1e-9 * (hi - lo)
-    for _ in range(60):
-        g = 0.0
-        dg = 0.0
-        for n in range(nr - 1, 1, -1):
-            g = g * t + n * coef[n]
-            dg = dg * t + n * (n - 1) * coef[n]
-        g = g * t + coef[1]
-        if g == 0.0:
-            break
-        if (g > 0.0) == (ga > 0.0):
-            a, ga = t, g
+    best = -math.inf
+    # pieces of one sampling step each when the sample is inside the bracket (NSCAN = 2):
+    # the scan point τ = 0 is the sample, whose f' and f'' are c1 and 2 c2
+    w = (hi - lo) / NSCAN
+    ta = lo
+    if ta == 0.0:
+        qa, ca = sign * coef[1], 2.0 * sign * coef[2]
+    else:
+        qa, ca = _slopes(coef, nr, ta)
+        qa, ca = sign * qa, sign * ca
+    for piece in range(NSCAN):
+        tb = hi if piece == NSCAN - 1 else lo + (piece + 1) * w
+        if tb == 0.0:  # the sample itself
+            qb, cb = sign * coef[1], 2.0 * sign * coef[2]
         else:
-            b = t
-        tn = t - g / dg if dg != 0.0 else 0.5 * (a + b)
-        if not (a < tn < b):
-            tn = 0.5 * (a + b)
-        step = abs(tn - t)
-        t = tn
-        if step <= stop or b - a <= stop:
-            break
-    # the value: the series continued until its terms fall below round-off of the sum
-    f = 0.0
-    tp = 1.0
-    for m in range(nr):
-        f += coef[m] * tp
-        tp *= t
-    for n in range(nr + off, nt + off):
-        d = x
-        for k in range(nh):
-            d += re[k]
-        term = scale * d * INV_FACT[n - off] * tp
-        f += term
-        if abs(term) <= 1e-17 * abs(f):
-            break
-        tp *= t
-        for k in range(nh):
-            r = -om[k] * im[k]
-            im[k] = om[k] * re[k]
-            re[k] = r
-        x, v = v, -w2 * x - sig2 * v
-    return sign * f
+            qb, cb = _slopes(coef, nr, tb)
+            qb, cb = sign * qb, sign * cb
+        a, b = 1.0, 0.0  # the bracket of a maximum, if any (a > b: none)
+        qlo, qhi = qa, qb  # sign·f' at its ends
+        if qa > 0.0 and qb <= 0.0:
+            a, b = ta, tb
+        elif (qa > 0.0) == (qb > 0.0) and (ca > 0.0) != (cb > 0.0):
+            # f' has an extremum inside, where f'' = 0 (found by a few Illinois steps: f' is
+            # flat there, so its value needs no precise location); a sign change of f' there
+            # means two stationary points, the maximum at the first (f' > 0 at ta) or the
+            # second (f' < 0 at ta)
+            u, z, cu, cz = ta, tb, ca, cb
+            tm, qm = ta, qa
+            for _ in range(ILLINOIS):
+                tm = u - cu * (z - u) / (cz - cu)
+                qm, cm = _slopes(coef, nr, tm)
+                qm, cm = sign * qm, sign * cm
+                if (cm > 0.0) == (cu > 0.0):
+                    u, cu = tm, cm
+                    cz *= 0.5
+                else:
+                    z, cz = tm, cm
+                    cu *= 0.5
+            if (qm > 0.0) != (qa > 0.0):
+                a, b, qlo, qhi = (ta, tm, qa, qm) if qa > 0.0 else (tm, tb, qm, qb)
+        if a <= b:
+            t = _stationary(coef, nr, sign, a, b, qlo, qhi)
+            best = max(best, sign * _value(coef, t))
+        ta, qa, ca = tb, qb, cb
+    return best
 
 
 @nb.njit(cache=True, error_model="numpy")

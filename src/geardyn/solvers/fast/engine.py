@@ -28,7 +28,7 @@ from ...errors import InputError, UnsupportedModelError
 from ...models import BacklashMesh
 from ...models._common import mesh_periods
 from . import status as st
-from .prepare import LinearArrays, prepare, te_series
+from .prepare import LinearArrays, phasors, prepare, te_series
 from .status import messages
 
 FloatArray = NDArray[np.float64]
@@ -340,6 +340,34 @@ def backlash_arrays(model: BacklashMesh) -> dict[str, Any]:
     )
 
 
+def contact_arrays(a: Mapping[str, Any]) -> LinearArrays:
+    """The linear kernel's inputs of the backlash mesh in drive-flank contact (S = B = K_j,
+    A = F: ξ_lin = ξ − b, see :mod:`._bsweep`) from :func:`backlash_arrays` output *a*."""
+    K = np.asarray(a["K"], float)
+    psi0, dpsi = np.asarray(a["psi0"], float), np.asarray(a["dpsi"], float)
+    nu, ph = np.asarray(a["nu"], float), np.asarray(a["ph"], float)
+    Z, R = phasors(psi0, dpsi, nu, ph)
+    return LinearArrays(
+        mass=float(a["M"]),
+        damping=float(a["c"]),
+        force=float(a["F"]),
+        S=K,
+        A=np.full_like(K, float(a["F"])),
+        B=K,
+        psi0=psi0,
+        dpsi=dpsi,
+        e0=float(a["e0"]),
+        amp=np.asarray(a["amp"], float),
+        nu=nu,
+        ph=ph,
+        period=float(np.sum(dpsi)),
+        note=a["note"],
+        piecewise_constant=True,
+        Z=Z,
+        R=R,
+    )
+
+
 def _backlash_sweep(
     model: BacklashMesh,
     s: FloatArray,
@@ -347,7 +375,7 @@ def _backlash_sweep(
     max_periods: int,
     tol: float,
 ) -> dict[str, Any]:
-    from . import _backlash
+    from . import _backlash, _bsweep
 
     a = backlash_arrays(model)
     if initial_state is None:
@@ -360,12 +388,14 @@ def _backlash_sweep(
     o = np.empty((s.size, _backlash.N_OUT_B))
     cross = np.empty((s.size, _backlash.MAX_CROSS))
     codes = np.empty(s.size, np.int64)
-    _backlash.backlash_sweep(
+    # the in-contact orbits in closed form (the kernel certifies each before it uses it)
+    lin = linear_batch(contact_arrays(a), rates)
+    _bsweep.backlash_sweep(
         a["M"], a["c"], a["F"], a["b"], rates,
         np.ascontiguousarray(a["K"], float), np.ascontiguousarray(a["psi0"], float),
         np.ascontiguousarray(a["dpsi"], float), a["e0"], np.array(a["amp"], float),
         np.array(a["nu"], float), np.array(a["ph"], float), x, v, max_periods, tol,
-        o, cross, codes,
+        lin, initial_state is None and model.initial_displacement is None, o, cross, codes,
     )  # fmt: skip
     crossings = tuple(
         cross[i, : int(min(o[i, 14], _backlash.MAX_CROSS))].copy() for i in range(s.size)

@@ -9,7 +9,7 @@ group       kernels                                                used by
 ==========  =====================================================  ===============================
 linear      exact period map, closed-form metrics (:mod:`._linear`)  linear sweeps, Monte Carlo
 history     time history of a steady state (:mod:`._history`)       ``solve(..., solver="fast")``
-backlash    event-driven backlash propagation (:mod:`._backlash`)   backlash sweeps, continuation
+backlash    event-driven backlash propagation (:mod:`._bsweep`)     backlash sweeps, continuation
 smooth      Gauss collocation (:mod:`._hill`)                        smooth stiffness, charts
 floquet     piecewise-constant monodromy (:mod:`._floquet`)          stability charts, Floquet
 threads     the linear kernel on numba's threads (:mod:`._parallel`) large batches
@@ -43,7 +43,7 @@ __all__ = ["GROUPS", "cached", "groups_for", "warm"]
 GROUPS: dict[str, tuple[str, tuple[str, ...]]] = {
     "linear": ("_linear", ("linear_batch",)),
     "history": ("_history", ("linear_history",)),
-    "backlash": ("_backlash", ("backlash_sweep",)),
+    "backlash": ("_bsweep", ("backlash_sweep",)),
     "smooth": ("_hill", ("hill_batch", "hill_monodromy", "trig_extremum")),
     "floquet": ("_floquet", ("piecewise_monodromy",)),
     "threads": ("_parallel", ("linear_batch_parallel",)),
@@ -95,7 +95,7 @@ def groups_for(model: object, *, history: bool = False) -> list[str]:
     from ...models import BacklashMesh
 
     if isinstance(model, BacklashMesh):
-        return ["backlash"]
+        return ["backlash", "linear"]  # the in-contact orbits come from the linear kernel
     k = getattr(model, "nominal_stiffness", None)
     if k is None:
         return []

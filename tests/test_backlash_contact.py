@@ -1,0 +1,88 @@
+"""The backlash sweep's in-contact orbits from the linear kernel (``solvers.fast._bsweep``).
+
+In drive contact the backlash mesh is the linear mesh shifted by b (docs/theory.md § 4,
+Appendix B), so the sweep takes those orbits from the linear kernel and certifies each with one
+event-located period. The reference here is the same sweep kernel with the linear rows blanked
+(NaN): every point is then solved by shooting and its recorded period (quadrature, extrema
+refined on the backlash closed form), an independent path through different code. Agreement
+is asked to 1e-11 of each field's scale: both paths are exact closed forms, and the shooting
+tolerance (1e-11 of the state scale) bounds the difference of their fixed points.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+from cases import COMMON, WN, Z1
+from geardyn.models import BacklashMesh
+from geardyn.solvers.fast import _backlash, _bsweep, engine
+
+MODEL = BacklashMesh(**COMMON, backlash=2e-5)
+SPEEDS = np.linspace(0.3, 1.6, 120) * WN / Z1
+FIELDS = ("rms", "mean", "ptp", "x_max", "x_min", "f_max", "f_min", "mu", "x0", "v0", "loss")
+
+
+def _run(speeds: np.ndarray, lin: np.ndarray, contact_start: bool = True) -> dict[str, Any]:
+    a = engine.backlash_arrays(MODEL)
+    n = speeds.size
+    out = np.empty((n, _backlash.N_OUT_B))
+    cross = np.empty((n, _backlash.MAX_CROSS))
+    codes = np.empty(n, np.int64)
+    x, v = MODEL._x0(float(MODEL.transmission_error(0.0))), 0.0
+    _bsweep.backlash_sweep(
+        a["M"], a["c"], a["F"], a["b"], np.ascontiguousarray(speeds * Z1), *(np.array(a[k], float)
+        for k in ("K", "psi0", "dpsi")), a["e0"], *(np.array(a[k], float) for k in ("amp", "nu",
+        "ph")), x, v, 3000, 1e-11,
+        np.ascontiguousarray(lin), contact_start, out, cross, codes,
+    )  # fmt: skip
+    return {"out": out, "codes": codes}
+
+
+def _linear_rows(speeds: np.ndarray) -> np.ndarray:
+    a = engine.backlash_arrays(MODEL)
+    return engine.linear_batch(engine.contact_arrays(a), speeds * Z1)
+
+
+@pytest.mark.parametrize("direction", ["up", "down"])
+def test_in_contact_orbits_equal_the_shooting_ones(direction: str) -> None:
+    s = SPEEDS if direction == "up" else SPEEDS[::-1]
+    lin = _linear_rows(s)
+    fast = _run(s, lin)
+    ref = _run(s, np.full_like(lin, np.nan))
+    np.testing.assert_array_equal(fast["codes"], ref["codes"])
+    o, r = fast["out"], ref["out"]
+    for col, name in enumerate(FIELDS):
+        scale = np.max(np.abs(r[:, col])) or 1.0
+        assert np.max(np.abs(o[:, col] - r[:, col])) <= 1e-11 * scale, name
+    np.testing.assert_array_equal(o[:, 14], r[:, 14])  # crossings per period
+    # the shortcut was taken (one period propagated) at in-contact points only, and at most of
+    # them; without linear rows every point needs shooting plus its recorded period
+    took = o[:, 12] == 1
+    assert np.all(r[:, 12] >= 2)
+    assert np.all(r[took, 14] == 0)
+    in_contact = r[:, 14] == 0
+    assert took.sum() >= 0.8 * in_contact.sum() > 0
+    assert 0 < (~in_contact).sum()  # the grid also crosses contact loss
+
+
+def test_a_wrong_linear_row_is_refused_not_used() -> None:
+    """A linear row whose fixed point is off by 1e-6 of the state scale fails the closing
+    test of the certifying period; the point is then solved by shooting."""
+    lin = _linear_rows(SPEEDS)
+    bad = lin.copy()
+    bad[:, 8] += 1e-6 * (MODEL.backlash + MODEL.mesh_force / 2.5e8)
+    fast = _run(SPEEDS, bad)
+    ref = _run(SPEEDS, np.full_like(lin, np.nan))
+    assert np.all(fast["out"][:, 12] >= 2)
+    np.testing.assert_allclose(fast["out"][:, 0], ref["out"][:, 0], rtol=1e-12)
+
+
+def test_the_first_point_waits_for_a_given_start() -> None:
+    """With a start the user gave (contact_start False) the first point is shot from it."""
+    lin = _linear_rows(SPEEDS[:3])
+    given = _run(SPEEDS[:3], lin, contact_start=False)
+    assert given["out"][0, 12] >= 2
+    assert given["out"][1, 12] == 1
