@@ -18,6 +18,7 @@ from ..io.outputs import MANIFEST_NAME
 from ..sweep.executors import check_executor
 from ..units import parse_quantity
 from . import printable
+from ._preload import preload
 from ._progress import Progress
 from .warm import kernels_for, prepare_kernels
 
@@ -288,7 +289,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             f"sweep: {speeds.size} speeds {speeds[0] * RPM:.6g}-{speeds[-1] * RPM:.6g} rpm, "
             f"{built.level} model"
         )
-        prepare_kernels(kernels_for(built))
+        prepare_kernels(kernels_for(built), load=True)
+        # matplotlib imports on a helper thread while the kernels (loaded now: that holds the
+        # GIL) compute without the GIL
+        plotting = preload() if "png" in formats else None
         st = _sweep(built, args)
         found = sweep_study_json(st)
         for line in found["summary"]:
@@ -299,7 +303,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         if "json" in formats:
             payload = {"case": built.case.name, **found, **rows_json}
             out.write_text("sweep.json", to_json(payload))
-        if "png" in formats:
+        if plotting is not None:
+            plotting.join()
             from ..plot import png_bytes
             from ..report.figures import render_sweep
 

@@ -18,20 +18,23 @@ from ..errors import InputError
 __all__ = ["cmd_warm", "prepare_kernels"]
 
 
-def prepare_kernels(groups: Iterable[str]) -> None:
-    """Compile the kernel *groups* that are not cached yet, announcing the wait first."""
-    from ..solvers.fast.warm import cached, warm
+def prepare_kernels(groups: Iterable[str], *, load: bool = False) -> None:
+    """Compile the kernel *groups* that are not cached yet, announcing the wait first; with
+    *load* also load the first group (the model's own kernels) into this process now."""
+    from ..solvers.fast.warm import cached, compile_group, warm
     from .commands import _say
 
-    missing = [g for g in dict.fromkeys(groups) if not cached(g)]
-    if not missing:
-        return
-    _say(
-        f"compiling the fast engine's kernels ({', '.join(missing)}): once per environment, "
-        "a few seconds; later runs load them from the cache (`geardyn warm` compiles all of "
-        "them ahead)"
-    )
-    warm(missing)
+    names = list(dict.fromkeys(groups))
+    missing = [g for g in names if not cached(g)]
+    if missing:
+        _say(
+            f"compiling the fast engine's kernels ({', '.join(missing)}): once per environment, "
+            "a few seconds; later runs load them from the cache (`geardyn warm` compiles all "
+            "of them ahead)"
+        )
+        warm(missing)
+    if load and names:
+        compile_group(names[0])
 
 
 def kernels_for(built: Any, *, report: bool = False) -> list[str]:

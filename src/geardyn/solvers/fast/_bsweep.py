@@ -108,7 +108,8 @@ _SWEEP_SIG = (
 )
 
 
-@nb.njit(_SWEEP_SIG, cache=True)
+# nogil: the CLI imports the plotting stack on another thread meanwhile (cli/_preload.py)
+@nb.njit(_SWEEP_SIG, cache=True, nogil=True)
 def backlash_sweep(
     M: float,
     c: float,

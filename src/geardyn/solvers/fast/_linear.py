@@ -712,7 +712,8 @@ def run_points(
         )  # fmt: skip
 
 
-@nb.njit(_SIG, cache=True, error_model="numpy")
+# nogil: the CLI imports the plotting stack on another thread meanwhile (cli/_preload.py)
+@nb.njit(_SIG, cache=True, nogil=True, error_model="numpy")
 def linear_batch(
     M: np.ndarray,
     c: np.ndarray,
