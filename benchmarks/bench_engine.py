@@ -240,16 +240,21 @@ def _run(args: list[str], env: dict[str, str] | None = None) -> tuple[float, str
 def startup_case() -> None:
     py = sys.executable
     geardyn = str(Path(py).parent / "geardyn")
-    imports = [float(_run([py, "-c", _STARTUP])[1]) for _ in range(5)]
+    # warm = every cache in place, Python's bytecode cache too: an installed package has its
+    # .pyc files (pip writes them), so a machine that sets PYTHONDONTWRITEBYTECODE (this one
+    # does) would time the compilation of geardyn's sources to bytecode at every start
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env["MPLBACKEND"] = "Agg"
+    _run([py, "-c", _STARTUP], env)  # writes the bytecode cache
+    imports = [float(_run([py, "-c", _STARTUP], env)[1]) for _ in range(5)]
     t_import = statistics.median(imports)
     print(f"import geardyn: {t_import:.3f} s (median of 5 processes)")
     target("import geardyn", f"{t_import:.3f} s", "< 0.5 s", t_import < 0.5)
-    env = dict(os.environ, MPLBACKEND="Agg")
     with tempfile.TemporaryDirectory() as d:
         cmd = [geardyn, "sweep", "default", "--out", d, "--no-progress"]
         _run(cmd, env)  # warm: kernels cached, files written once
-        warm = statistics.median(_run(cmd, env)[0] for _ in range(3))
-    print(f"geardyn sweep default --out d (warm): {warm:.2f} s (median of 3)")
+        warm = statistics.median(_run(cmd, env)[0] for _ in range(5))
+    print(f"geardyn sweep default --out d (warm): {warm:.2f} s (median of 5)")
     target("warm `geardyn sweep default`", f"{warm:.2f} s", "< 3 s", warm < 3.0)
     with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as d:
         fresh = dict(env, NUMBA_CACHE_DIR=cache)
