@@ -12,7 +12,7 @@ def test_preload_imports_the_plotting_stack_in_a_fresh_process() -> None:
     code = (
         "import sys; from geardyn.cli._preload import preload; "
         "assert 'matplotlib' not in sys.modules; t = preload(); t.join(); "
-        "print(all(m in sys.modules for m in %r))" % (PLOTTING,)
+        f"print(all(m in sys.modules for m in {PLOTTING!r}))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "True"
