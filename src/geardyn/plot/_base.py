@@ -62,8 +62,8 @@ def new_figure(
     Titles sit at a fixed height just above their Axes (``axes.titley = 1.0``: where
     matplotlib's automatic placement puts them when nothing is drawn above the Axes, and
     geardyn draws nothing there). The automatic placement measures every decoration of the
-    Axes at each draw and layout pass: a third of the time a two-panel sweep figure takes to
-    render.
+    Axes at each draw and layout pass: about a tenth of the time a two-panel sweep figure
+    takes to render (0.93 against 0.82 s, measured).
     """
     fig = Figure(figsize=(width, height), layout="constrained")
     with rc_context({"axes.titley": 1.0}):
