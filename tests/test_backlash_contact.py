@@ -86,3 +86,19 @@ def test_the_first_point_waits_for_a_given_start() -> None:
     given = _run(SPEEDS[:3], lin, contact_start=False)
     assert given["out"][0, 12] >= 2
     assert given["out"][1, 12] == 1
+
+
+def test_a_model_started_with_a_velocity_is_shot_from_it() -> None:
+    """The model's own start (initial_velocity) is a given start too: the sweep must agree
+    with the same start passed as initial_state (the shortcut only replaces the default start
+    at rest in drive contact)."""
+    from geardyn.sweep import sweep
+
+    moving = BacklashMesh(**COMMON, backlash=2e-5, initial_velocity=0.5)
+    x0 = moving._x0(float(moving.transmission_error(0.0)))
+    s = [0.75 * WN / Z1]  # two orbits coexist here: the start picks one
+    a = sweep(moving, s)
+    b = sweep(MODEL, s, initial_state=(x0, 0.5))
+    np.testing.assert_array_equal(a.rms, b.rms)
+    np.testing.assert_array_equal(a.contact_loss_fraction, b.contact_loss_fraction)
+    assert a.contact_loss_fraction[0] > 0  # the start leads onto the contact-loss orbit

@@ -61,14 +61,26 @@ def test_linear_metrics_match_the_matrix_exponential_reference(zeta: float) -> N
 
 
 def test_linear_extrema_on_a_dense_speed_grid() -> None:
-    # Found by the in-contact backlash cross-check (tests/test_backlash_contact.py): at
-    # 1.3706 ω_n/z1 the mesh-force maximum lies inside one sampling step together with a
-    # minimum (a slow swing with a faster small ripple on it), the refinement bracket saw f'
-    # of the same sign at both ends and gave up: F_max was 1.8 N (4e-4) low. The bracket is
-    # now scanned for such pairs. Reference: expm of the augmented system (Brent-refined
-    # extrema); abs 1e-11 F as in the test above.
+    # Found by the in-contact backlash cross-check (tests/test_backlash_contact.py) and a
+    # review: a maximum inside one sampling step together with a minimum (a slow swing with
+    # a faster small ripple on it) gives no discrete local maximum of the samples, and a
+    # bracket with f' of one sign at both ends was given up. F_max was up to 4.3e-4 F low in
+    # 1.3662-1.3715 ω_n/z1, ptp 3e-6 low at 0.7658 (the pair in a segment's last step). Now
+    # every step that the bound admits is scanned. The grid holds those speeds and a dense
+    # band through them. Reference: expm of the augmented system (Brent-refined extrema);
+    # abs 1e-11 F as in the test above.
     m = KuboMesh(**COMMON)
-    grid = np.concatenate([np.linspace(0.3, 1.6, 27), [1.3705882352941179]]) * WN / Z1
+    grid = (
+        np.concatenate(
+            [
+                np.linspace(0.3, 1.6, 27),
+                np.linspace(1.362, 1.372, 21),
+                [0.765833, 1.36667, 1.3705882352941179],
+            ]
+        )
+        * WN
+        / Z1
+    )
     ss = steady_state(m, grid)
     F = m.mesh_force
     for i, sp in enumerate(grid):

@@ -20,7 +20,8 @@ __all__ = ["cmd_warm", "prepare_kernels"]
 
 def prepare_kernels(groups: Iterable[str], *, load: bool = False) -> None:
     """Compile the kernel *groups* that are not cached yet, announcing the wait first; with
-    *load* also load the first group (the model's own kernels) into this process now."""
+    *load* also load them all into this process now (loading holds the GIL: done before the
+    CLI starts its helper import thread, see :mod:`._preload`)."""
     from ..solvers.fast.warm import cached, compile_group, warm
     from .commands import _say
 
@@ -33,8 +34,9 @@ def prepare_kernels(groups: Iterable[str], *, load: bool = False) -> None:
             "of them ahead)"
         )
         warm(missing)
-    if load and names:
-        compile_group(names[0])
+    if load:
+        for g in names:
+            compile_group(g)
 
 
 def kernels_for(built: Any, *, report: bool = False) -> list[str]:

@@ -12,7 +12,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from matplotlib import rc_context
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
@@ -57,17 +56,9 @@ def new_figure(
     sharex: bool = False,
     **kw: Any,
 ) -> tuple[Figure, Any]:
-    """A Figure (constrained layout) and its Axes (one, or an array).
-
-    Titles sit at a fixed height just above their Axes (``axes.titley = 1.0``: where
-    matplotlib's automatic placement puts them when nothing is drawn above the Axes, and
-    geardyn draws nothing there). The automatic placement measures every decoration of the
-    Axes at each draw and layout pass: about a tenth of the time a two-panel sweep figure
-    takes to render (0.93 against 0.82 s, measured).
-    """
+    """A Figure (constrained layout) and its Axes (one, or an array)."""
     fig = Figure(figsize=(width, height), layout="constrained")
-    with rc_context({"axes.titley": 1.0}):
-        axes = fig.subplots(nrows, ncols, sharex=sharex, squeeze=True, **kw)
+    axes = fig.subplots(nrows, ncols, sharex=sharex, squeeze=True, **kw)
     return fig, axes
 
 

@@ -25,9 +25,10 @@ Metrics in closed form (the damped closed forms of ``docs/theory.md § 6``, the 
   (:data:`CANCEL`).
 
 Extrema of ξ and of the mesh force F − M ξ'': samples |λ|Δ ≤ 0.8 apart, propagated by
-multiplication (harmonic phasors rotated, y_h by Φ(Δ)), then every sampled local extremum
-that can hold the global one is refined by safeguarded Newton on the Taylor series of the
-closed form about its sample (20 terms: exact to round-off for |λδ| ≤ 0.8).
+multiplication (harmonic phasors rotated, y_h by Φ(Δ)), then every sampling step that can
+hold the global one (a sample within the bound Δ²/8·max|f''| of the best value) is scanned for
+its maxima, refined by safeguarded Newton on the Taylor series of the closed form about the
+step's first sample (20 terms: exact to round-off for |λδ| ≤ 0.8).
 
 The Floquet multiplier comes with a round-off bound of the monodromy
 (:func:`geardyn.solvers.fast._kernels.multiplier`):
@@ -55,8 +56,8 @@ bracket, which enters the value squared."""
 ILLINOIS = 4
 """Illinois steps that locate the extremum of f' inside a scanned piece (see :func:`_refine`)."""
 NSCAN = 2
-"""Pieces of a refinement bracket scanned for stationary points (see :func:`_refine`): one
-sampling step each."""
+"""Pieces of a refinement bracket (one sampling step) scanned for stationary points (see
+:func:`_refine`)."""
 INV_FACT = np.array([1.0 / math.factorial(n) for n in range(NTAYLOR)])
 AMPLIFICATION = 30.0
 """Above this dynamic amplification S/|S − Mω_k² + icω_k| of a harmonic in a segment (a
@@ -204,8 +205,7 @@ def _refine(
         x, v = v, -w2 * x - sig2 * v
     coef[0] += F if mode == 1 else a0
     best = -math.inf
-    # pieces of one sampling step each when the sample is inside the bracket (NSCAN = 2):
-    # the scan point τ = 0 is the sample, whose f' and f'' are c1 and 2 c2
+    # NSCAN pieces; a scan point at τ = 0 is the sample, whose f' and f'' are c1 and 2 c2
     w = (hi - lo) / NSCAN
     ta = lo
     if ta == 0.0:
@@ -251,20 +251,33 @@ def _refine(
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _slope(
-    mode: int, Q: np.ndarray, om: np.ndarray, xh: float, vh: float, w2: float, sig: float, M: float
-) -> float:
-    """f' at a sample: ξ' (mode 0) or the mesh force's −M ξ''' (mode 1)."""
-    d = 0.0
+def _slopes_at(
+    mode: int, Q: np.ndarray, om: np.ndarray, xh: float, vh: float, w2: float, sig2: float, M: float
+) -> tuple[float, float]:
+    """(f', f'') at a sample from the closed form: f = ξ (mode 0) or F − M ξ'' (mode 1).
+    Harmonic k contributes Re((iω_k)^n q_k), the homogeneous part (J^n y_h)_0 with
+    J = [[0, 1], [−ω_j², −2σ]] (*sig2* = 2σ)."""
+    n1 = 1 + 2 * mode
+    x, v = xh, vh
+    d1 = 0.0
+    d2 = 0.0
+    for n in range(n1 + 2):  # the homogeneous part's derivatives up to order n1 + 1
+        if n == n1:
+            d1 = x
+        elif n == n1 + 1:
+            d2 = x
+        x, v = v, -w2 * x - sig2 * v
     for k in range(om.size):
         w = om[k]
-        d += -w * Q[k].imag if mode == 0 else w * w * w * Q[k].imag
-    if mode == 0:
-        return d + vh
-    # homogeneous ξ''' = (J³ y)_0 with J = [[0, 1], [−ω², −2σ]]
-    a = -w2 * xh - 2.0 * sig * vh
-    j = -w2 * vh - 2.0 * sig * a
-    return -M * (d + j)
+        q = Q[k]
+        if mode == 0:  # (iω) q and (iω)² q
+            d1 += -w * q.imag
+            d2 += -w * w * q.real
+        else:  # (iω)³ q and (iω)⁴ q
+            d1 += w * w * w * q.imag
+            d2 += w * w * w * w * q.real
+    scale = -M if mode == 1 else 1.0
+    return scale * d1, scale * d2
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -339,8 +352,10 @@ def _extrema(
     """out[3:7] = x_max, x_min, f_max, f_min over the period.
 
     Samples |λ|Δ <= THETA apart (values and states into *val*, *stq*, *sth*), then every
-    discrete local extremum whose sample lies within the segment's bound Δ²/8·max|f''| of
-    the best sample is refined (:func:`_refine`). The bound uses |x_h^{(n)}| <= (ω_j + 2σ)^n
+    step with a sample within the segment's bound Δ²/8·max|f''| of the best value so far,
+    and whose end slopes allow a maximum inside, is scanned and refined (:func:`_refine`).
+    These are not only the discrete local extrema of the samples: a maximum next to a
+    minimum inside one step makes none. The bound uses |x_h^{(n)}| <= (ω_j + 2σ)^n
     ‖(ω_j x_h, v_h)‖/ω_j (the energy norm does not grow, ‖J‖ <= ω_j + 2σ in it).
     """
     nseg, nh = H.shape
@@ -414,26 +429,33 @@ def _extrema(
             s = 1.0 if e % 2 == 0 else -1.0
             margin = seg[j, 15 + col]
             lim = s * (best0 if e == 0 else (best1 if e == 1 else (best2 if e == 2 else best3)))
-            for i in range(N + 1):
-                fi = s * val[i0 + i, col]
-                if fi + margin < lim:
+            for i in range(N):
+                # step [τ_i, τ_i+1]: on it f <= max(f_i, f_i+1) + Δ²/8·max|f''| (the chord
+                # plus the interpolation bound), so only steps within the margin of the best
+                # value so far can hold the extremum; each is scanned whole (a maximum next to
+                # a minimum inside one step gives no discrete local maximum of the samples)
+                lim = max(lim, s * out[3 + e])
+                if max(s * val[i0 + i, col], s * val[i0 + i + 1, col]) + margin < lim:
                     continue
-                if i > 0 and s * val[i0 + i - 1, col] > fi:
+                # a maximum inside needs s·f' to fall through zero, or (a pair) s·f'' to
+                # change sign while s·f' keeps its sign: exact slopes at both samples first
+                qa, ca = _slopes_at(
+                    col, stq[i0 + i], om, sth[i0 + i, 0], sth[i0 + i, 1], w2, 2.0 * sig, M
+                )
+                qb, cb = _slopes_at(
+                    col, stq[i0 + i + 1], om, sth[i0 + i + 1, 0], sth[i0 + i + 1, 1], w2,
+                    2.0 * sig, M,
+                )  # fmt: skip
+                qa, ca, qb, cb = s * qa, s * ca, s * qb, s * cb
+                falls = qa > 0.0 >= qb
+                pair = (qa > 0.0) == (qb > 0.0) and (ca > 0.0) != (cb > 0.0)
+                if not (falls or pair):
                     continue
-                if i < N and s * val[i0 + i + 1, col] > fi:
-                    continue
-                if i == 0 or i == N:
-                    # at a segment end the extremum is the end sample itself when f still
-                    # moves away from the inside there (the force jumps at segment ends)
-                    h0, h1 = sth[i0 + i, 0], sth[i0 + i, 1]
-                    sl = s * _slope(col, stq[i0 + i], om, h0, h1, w2, sig, M)
-                    if (i == N and sl >= 0.0) or (i == 0 and sl <= 0.0):
-                        continue
                 r = _refine(
                     col,
                     s,
-                    -dt if i > 0 else 0.0,
-                    dt if i < N else 0.0,
+                    0.0,
+                    dt,
                     stq[i0 + i],
                     om,
                     a0,

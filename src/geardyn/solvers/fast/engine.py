@@ -368,6 +368,16 @@ def contact_arrays(a: Mapping[str, Any]) -> LinearArrays:
     )
 
 
+def _default_start(model: BacklashMesh, initial_state: ArrayLike | None) -> bool:
+    """Does the sweep start from the model's default state, at rest in drive contact (then
+    its first in-contact orbit may come from the linear kernel, see :mod:`._bsweep`)?"""
+    return (
+        initial_state is None
+        and model.initial_displacement is None
+        and model.initial_velocity == 0.0
+    )
+
+
 def _backlash_sweep(
     model: BacklashMesh,
     s: FloatArray,
@@ -395,7 +405,7 @@ def _backlash_sweep(
         np.ascontiguousarray(a["K"], float), np.ascontiguousarray(a["psi0"], float),
         np.ascontiguousarray(a["dpsi"], float), a["e0"], np.array(a["amp"], float),
         np.array(a["nu"], float), np.array(a["ph"], float), x, v, max_periods, tol,
-        lin, initial_state is None and model.initial_displacement is None, o, cross, codes,
+        lin, _default_start(model, initial_state), o, cross, codes,
     )  # fmt: skip
     crossings = tuple(
         cross[i, : int(min(o[i, 14], _backlash.MAX_CROSS))].copy() for i in range(s.size)
