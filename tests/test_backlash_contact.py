@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from cases import COMMON, WN, Z1
+from cases import COMMON, WN, Z1, K
 from geardyn.models import BacklashMesh
 from geardyn.solvers.fast import _backlash, _bsweep, engine
 
@@ -73,7 +73,7 @@ def test_a_wrong_linear_row_is_refused_not_used() -> None:
     test of the certifying period; the point is then solved by shooting."""
     lin = _linear_rows(SPEEDS)
     bad = lin.copy()
-    bad[:, 8] += 1e-6 * (MODEL.backlash + MODEL.mesh_force / 2.5e8)
+    bad[:, 8] += 1e-6 * (MODEL.backlash + MODEL.mesh_force / (2 * K.single_pair_stiffness))
     fast = _run(SPEEDS, bad)
     ref = _run(SPEEDS, np.full_like(lin, np.nan))
     assert np.all(fast["out"][:, 12] >= 2)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
-from geardyn.cli._preload import PLOTTING, preload
+from geardyn.cli._preload import PLOTTING
 
 
 def test_preload_imports_the_plotting_stack_in_a_fresh_process() -> None:
@@ -19,6 +19,13 @@ def test_preload_imports_the_plotting_stack_in_a_fresh_process() -> None:
 
 
 def test_a_module_that_cannot_be_imported_is_left_to_the_caller() -> None:
-    t = preload(("geardyn_no_such_module", "json"))
-    t.join(timeout=30)
-    assert not t.is_alive()  # returned quietly at the failing module, nothing raised
+    # the thread stops quietly at the failing module: no traceback on stderr (an exception
+    # escaping a thread is printed there), and the modules after it are not imported
+    code = (
+        "import sys; from geardyn.cli._preload import preload; "
+        "preload(('geardyn_no_such_module', 'matplotlib.figure')).join(); "
+        "print('matplotlib' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+    assert out.stderr == ""

@@ -38,6 +38,8 @@ N_OUT_B = 16
 """rms, mean, ptp, x_max, x_min, f_max, f_min, mu, x0, v0, loss, back, periods, impacts,
 n_cross, order."""
 MAX_CROSS = 256
+STABLE = 1.0 - 1e-9
+"""A converged orbit is accepted as the steady state only if max|μ| < STABLE."""
 
 
 @nb.njit(cache=True)
@@ -837,7 +839,7 @@ def backlash_point(
         scale_x, scale_v, tol, marching, dummy, cross,
     )  # fmt: skip
     periods += ne
-    if ok and mu < 1.0 - 1e-9:
+    if ok and mu < STABLE:
         x, v = sx, sv
         status = 0
     elif ok and c == 0.0 and abs(mu - 1.0) < 1e-6:
@@ -883,7 +885,7 @@ def backlash_point(
                 scale_x, scale_v, tol, marching, dummy, cross,
             )  # fmt: skip
             periods += ne
-            if ok and mu < 1.0 - 1e-9:
+            if ok and mu < STABLE:
                 x, v = sx, sv
                 status = 0
                 break

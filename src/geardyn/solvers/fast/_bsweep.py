@@ -27,6 +27,7 @@ import numba as nb
 import numpy as np
 
 from ._backlash import (
+    STABLE,
     _max_multiplier,
     _period,
     _regime,
@@ -35,9 +36,6 @@ from ._backlash import (
     contact_amplitudes,
     scales,
 )
-
-STABLE = 1.0 - 1e-9
-"""An orbit is taken from the linear kernel only if max|μ| < STABLE (as shooting accepts)."""
 
 
 @nb.njit(cache=True)

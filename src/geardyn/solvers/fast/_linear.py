@@ -152,8 +152,7 @@ def _stationary(
 def _refine(
     mode: int,
     sign: float,
-    lo: float,
-    hi: float,
+    h: float,
     Q: np.ndarray,
     om: np.ndarray,
     a0: float,
@@ -167,7 +166,7 @@ def _refine(
     im: np.ndarray,
     coef: np.ndarray,
 ) -> float:
-    """max of sign·f over [lo, hi] (offsets from a sample), f = ξ (mode 0) or F − M ξ''.
+    """max of sign·f over [0, h] (offsets from a sample), f = ξ (mode 0) or F − M ξ''.
 
     *Q* holds the harmonic phasors q_k e^{iω_k τ} at the sample, (xh, vh) the homogeneous
     state there. The Taylor coefficients of f about the sample come from the closed form
@@ -205,21 +204,13 @@ def _refine(
         x, v = v, -w2 * x - sig2 * v
     coef[0] += F if mode == 1 else a0
     best = -math.inf
-    # NSCAN pieces; a scan point at τ = 0 is the sample, whose f' and f'' are c1 and 2 c2
-    w = (hi - lo) / NSCAN
-    ta = lo
-    if ta == 0.0:
-        qa, ca = sign * coef[1], 2.0 * sign * coef[2]
-    else:
-        qa, ca = _slopes(coef, nr, ta)
-        qa, ca = sign * qa, sign * ca
+    # NSCAN pieces; the first starts at the sample, whose f' and f'' are c1 and 2 c2
+    ta = 0.0
+    qa, ca = sign * coef[1], 2.0 * sign * coef[2]
     for piece in range(NSCAN):
-        tb = hi if piece == NSCAN - 1 else lo + (piece + 1) * w
-        if tb == 0.0:  # the sample itself
-            qb, cb = sign * coef[1], 2.0 * sign * coef[2]
-        else:
-            qb, cb = _slopes(coef, nr, tb)
-            qb, cb = sign * qb, sign * cb
+        tb = h * (piece + 1) / NSCAN
+        qb, cb = _slopes(coef, nr, tb)
+        qb, cb = sign * qb, sign * cb
         a, b = 1.0, 0.0  # the bracket of a maximum, if any (a > b: none)
         qlo, qhi = qa, qb  # sign·f' at its ends
         if qa > 0.0 and qb <= 0.0:
@@ -429,6 +420,7 @@ def _extrema(
             s = 1.0 if e % 2 == 0 else -1.0
             margin = seg[j, 15 + col]
             lim = s * (best0 if e == 0 else (best1 if e == 1 else (best2 if e == 2 else best3)))
+            known, qk, ck = -1, 0.0, 0.0  # the sample whose (f', f'') are in (qk, ck)
             for i in range(N):
                 # step [τ_i, τ_i+1]: on it f <= max(f_i, f_i+1) + Δ²/8·max|f''| (the chord
                 # plus the interpolation bound), so only steps within the margin of the best
@@ -439,13 +431,17 @@ def _extrema(
                     continue
                 # a maximum inside needs s·f' to fall through zero, or (a pair) s·f'' to
                 # change sign while s·f' keeps its sign: exact slopes at both samples first
-                qa, ca = _slopes_at(
-                    col, stq[i0 + i], om, sth[i0 + i, 0], sth[i0 + i, 1], w2, 2.0 * sig, M
-                )
+                if known == i:  # the previous step's end sample
+                    qa, ca = qk, ck
+                else:
+                    qa, ca = _slopes_at(
+                        col, stq[i0 + i], om, sth[i0 + i, 0], sth[i0 + i, 1], w2, 2.0 * sig, M
+                    )
                 qb, cb = _slopes_at(
                     col, stq[i0 + i + 1], om, sth[i0 + i + 1, 0], sth[i0 + i + 1, 1], w2,
                     2.0 * sig, M,
                 )  # fmt: skip
+                known, qk, ck = i + 1, qb, cb
                 qa, ca, qb, cb = s * qa, s * ca, s * qb, s * cb
                 falls = qa > 0.0 >= qb
                 pair = (qa > 0.0) == (qb > 0.0) and (ca > 0.0) != (cb > 0.0)
@@ -454,7 +450,6 @@ def _extrema(
                 r = _refine(
                     col,
                     s,
-                    0.0,
                     dt,
                     stq[i0 + i],
                     om,
