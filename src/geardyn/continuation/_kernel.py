@@ -29,7 +29,10 @@ import numba as nb
 import numpy as np
 
 from ..solvers.fast._backlash import MAX_CROSS, N_OUT_B, _period, contact_amplitudes, orbit
+from ..solvers.fast._freshness import refresh
 from ..solvers.fast._kernels import compose
+
+refresh(__name__)  # before the kernels below compile or load
 
 N_METRICS = 11
 """rms, mean, ptp, x_max, x_min, f_max, f_min, loss fraction, back fraction, impacts per

@@ -25,6 +25,7 @@ import numba as nb
 import numpy as np
 
 from . import _phasor as ph_
+from ._freshness import refresh
 from ._kernels import (
     GL_W,
     GL_X,
@@ -33,6 +34,8 @@ from ._kernels import (
     particular,
     transition,
 )
+
+refresh(__name__)  # before the kernels below compile or load
 
 N_OUT_B = 16
 """rms, mean, ptp, x_max, x_min, f_max, f_min, mu, x0, v0, loss, back, periods, impacts,

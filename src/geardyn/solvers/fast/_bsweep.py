@@ -36,6 +36,9 @@ from ._backlash import (
     contact_amplitudes,
     scales,
 )
+from ._freshness import refresh
+
+refresh(__name__)  # before the kernels below compile or load
 
 
 @nb.njit(cache=True)

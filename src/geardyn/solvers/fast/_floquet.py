@@ -7,7 +7,10 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from ._freshness import refresh
 from ._kernels import compose, cs, multiplier
+
+refresh(__name__)  # before the kernels below compile or load
 
 _MONO_SIG = "void(f8[::1], f8[::1], f8, f8, f8[::1], f8[:, ::1])"
 

@@ -27,7 +27,10 @@ import numba as nb
 import numpy as np
 from numpy.polynomial import legendre
 
+from ._freshness import refresh
 from ._kernels import compose, fixed_point, multiplier
+
+refresh(__name__)  # before the kernels below compile or load
 
 STAGES = 6
 

@@ -5,7 +5,10 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from ._freshness import refresh
 from ._kernels import _mesh_force, amplitudes, particular, state_in_segment, te_value, transition
+
+refresh(__name__)  # before the kernels below compile or load
 
 _SIG = (
     "f8[:, ::1](f8, f8, f8, f8, f8[::1], f8[::1], f8[::1], f8[::1], f8[::1], f8, f8[::1], "

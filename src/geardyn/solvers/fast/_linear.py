@@ -42,7 +42,10 @@ import math
 import numba as nb
 import numpy as np
 
+from ._freshness import refresh
 from ._kernels import GL_W, GL_X, compose, cs, fixed_point, multiplier
+
+refresh(__name__)  # before the kernels below compile or load
 
 N_OUT = 11
 """Outputs per point: rms, mean, ptp, x_max, x_min, f_max, f_min, mu, x0, v0, mu_tol."""

@@ -10,7 +10,10 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from ._freshness import refresh
 from ._linear import run_points
+
+refresh(__name__)  # before the kernels below compile or load
 
 _SIG = (
     "void(f8[::1], f8[::1], f8[::1], f8[::1], f8[:, ::1], f8[:, ::1], f8[:, ::1], f8[:, ::1], "

@@ -28,7 +28,10 @@ import math
 import numba as nb
 import numpy as np
 
+from ._freshness import refresh
 from ._kernels import cs, transition
+
+refresh(__name__)  # before the kernels below compile or load
 
 RESYNC = 32
 """Steps between two exact evaluations of the closed form."""

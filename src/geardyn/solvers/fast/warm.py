@@ -27,7 +27,6 @@ Examples
 
 from __future__ import annotations
 
-import glob
 import importlib
 import os
 import subprocess
@@ -63,31 +62,22 @@ _COMPILE_SECONDS = {
 _HERE = Path(__file__).resolve().parent
 
 
-def _cache_dirs() -> list[Path]:
-    """Where numba keeps this package's cache, in the order of its locators: only
-    NUMBA_CACHE_DIR when it is set; else the package's __pycache__ when writable, else the
-    user-wide cache directory."""
-    env = os.environ.get("NUMBA_CACHE_DIR")
-    if env:
-        return [Path(env)]
-    here = _HERE / "__pycache__"
-    if os.access(here if here.exists() else _HERE, os.W_OK):
-        return [here]
-    home = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
-    return [home / "numba"]
-
-
 def cached(group: str) -> bool:
-    """Does an index of every entry kernel of *group* exist in a numba cache directory?
+    """Are all entry kernels of *group* in numba's cache, written against the kernel modules
+    they call as those are now (:mod:`._freshness`)?
 
-    (An index can be stale — a changed source — and numba then recompiles; this is the check
-    used to announce the wait, not a guarantee.)"""
+    (numba can still find an index stale, e.g. for another CPU, and recompile; this is the
+    check used to announce the wait, not a guarantee.)"""
+    from ._freshness import cache_dir, is_fresh
+
     module, kernels = GROUPS[group]
+    where = cache_dir(_HERE / f"{module}.py")
+    if where is None:
+        return False
     for kernel in kernels:
-        pattern = f"{module}.{kernel}-*.nbi"
-        if not any(glob.glob(str(d / "**" / pattern), recursive=True) for d in _cache_dirs()):
+        if not any(where.glob(f"{module}.{kernel}-*.nbi")):
             return False
-    return True
+    return is_fresh(f"solvers.fast.{module}")
 
 
 def groups_for(model: object, *, history: bool = False) -> list[str]:

@@ -1,0 +1,137 @@
+"""Keep numba's on-disk cache of a kernel module fresh when a module it calls changes.
+
+numba stamps a cached kernel with the content of its own source file only: a kernel that
+calls compiled functions of another module (``_bsweep`` calls ``_backlash``, which calls
+``_phasor`` and ``_kernels``) keeps its old machine code after that other file changes, and
+gives the old results without a word. A fresh install is not affected (every file is new),
+an edited checkout or an upgrade in place can be.
+
+So every kernel module calls :func:`refresh` before its kernels are compiled or loaded. It
+hashes the module's (transitive) dependencies of :data:`DEPENDS` and keeps that digest in a
+small ``<module>.deps`` file next to numba's index files; when the digest has changed (or
+is missing beside an index), the module's index and data files are removed, so numba
+compiles it again. :func:`is_fresh` is the same check without the removal, used to announce
+and run the compile ahead of use (:mod:`.warm`).
+
+This module is plain Python: hashing the dependencies costs well under a millisecond.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from collections.abc import Iterable
+from pathlib import Path
+
+__all__ = ["DEPENDS", "cache_dir", "digest", "is_fresh", "refresh"]
+
+_ROOT = Path(__file__).resolve().parents[2]
+"""The ``geardyn`` package directory."""
+
+DEPENDS: dict[str, tuple[str, ...]] = {
+    "solvers.fast._kernels": (),
+    "solvers.fast._phasor": ("solvers.fast._kernels",),
+    "solvers.fast._linear": ("solvers.fast._kernels",),
+    "solvers.fast._history": ("solvers.fast._kernels",),
+    "solvers.fast._floquet": ("solvers.fast._kernels",),
+    "solvers.fast._hill": ("solvers.fast._kernels",),
+    "solvers.fast._parallel": ("solvers.fast._linear",),
+    "solvers.fast._backlash": ("solvers.fast._phasor", "solvers.fast._kernels"),
+    "solvers.fast._bsweep": ("solvers.fast._backlash",),
+    "continuation._kernel": ("solvers.fast._backlash", "solvers.fast._kernels"),
+}
+"""Kernel module (relative to ``geardyn``) -> the kernel modules whose compiled functions it
+calls directly (checked against the imports in ``tests/test_kernel_freshness.py``)."""
+
+
+def _name(module: str) -> str:
+    return module.removeprefix("geardyn.")
+
+
+def _file(module: str) -> Path:
+    return _ROOT.joinpath(*_name(module).split(".")).with_suffix(".py")
+
+
+def dependencies(module: str) -> list[Path]:
+    """Source files of every kernel module *module* depends on, directly or not."""
+    seen: set[str] = set()
+    todo = list(DEPENDS[_name(module)])
+    while todo:
+        m = todo.pop()
+        if m not in seen:
+            seen.add(m)
+            todo.extend(DEPENDS[m])
+    return [_file(m) for m in sorted(seen)]
+
+
+def digest(files: Iterable[Path]) -> str:
+    """SHA-256 over the names and contents of *files* (in the order given)."""
+    h = hashlib.sha256()
+    for f in files:
+        h.update(f.name.encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def cache_dir(py_file: str | Path) -> Path | None:
+    """The directory numba caches the kernels of *py_file* in (its own choice of locator:
+    NUMBA_CACHE_DIR, the package's ``__pycache__`` when writable, the user-wide cache), or
+    None when numba would not cache them."""
+    from numba.core.caching import FunctionCache
+
+    # a function "defined in" py_file: the cache path depends on the file (its directory)
+    # only, and FunctionCache applies numba's locators (and any NUMBA_CACHE_LOCATOR_CLASSES)
+    space: dict[str, object] = {}
+    exec(compile("def probe():\n    pass\n", str(py_file), "exec"), space)
+    try:
+        return Path(FunctionCache(space["probe"]).cache_path)  # type: ignore[no-untyped-call]
+    except RuntimeError:  # no locator: numba does not cache this file's kernels
+        return None
+
+
+def _stamp(module: str, directory: Path) -> Path:
+    return directory / f"{_file(module).stem}.deps"
+
+
+def is_fresh(module: str) -> bool:
+    """Was the cache of *module* written against its dependencies as they are now? (True
+    for a module without dependencies: numba's own stamp covers it.)"""
+    deps = dependencies(module)
+    if not deps:
+        return True
+    where = cache_dir(_file(module))
+    if where is None:
+        return True
+    stamp = _stamp(module, where)
+    try:
+        return stamp.read_text() == digest(deps)
+    except OSError:
+        return False
+
+
+def refresh(module: str) -> bool:
+    """Remove the cached kernels of *module* when its dependencies changed since they were
+    written (or when that is unknown); returns True when files were removed. Called by each
+    kernel module before its kernels are compiled or loaded; never raises for a cache it
+    cannot read or write (numba then compiles without caching, as it would anyway)."""
+    deps = dependencies(module)
+    if not deps:
+        return False
+    try:
+        where = cache_dir(_file(module))
+        if where is None:
+            return False
+        stamp = _stamp(module, where)
+        want = digest(deps)
+        if stamp.exists() and stamp.read_text() == want:
+            return False
+        stem = _file(module).stem
+        stale = [p for p in where.glob(f"{stem}.*") if p.suffix in (".nbi", ".nbc")]
+        for p in stale:
+            p.unlink(missing_ok=True)
+        tmp = stamp.with_name(f"{stamp.name}.{os.getpid()}.tmp")
+        tmp.write_text(want)
+        tmp.replace(stamp)  # atomic: a concurrent process reads the old or the new digest
+        return bool(stale)
+    except OSError:
+        return False
