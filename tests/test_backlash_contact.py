@@ -52,7 +52,10 @@ def test_in_contact_orbits_equal_the_shooting_ones(direction: str) -> None:
     lin = _linear_rows(s)
     fast = _run(s, lin)
     ref = _run(s, np.full_like(lin, np.nan))
-    np.testing.assert_array_equal(fast["codes"], ref["codes"])
+    # the certified points say so; shooting finds the same stable period-1 orbit there
+    took = fast["codes"] == _bsweep.IN_CONTACT
+    np.testing.assert_array_equal(fast["codes"][~took], ref["codes"][~took])
+    assert np.all(ref["codes"][took] == 0)
     o, r = fast["out"], ref["out"]
     for col, name in enumerate(FIELDS):
         scale = np.max(np.abs(r[:, col])) or 1.0
@@ -60,7 +63,7 @@ def test_in_contact_orbits_equal_the_shooting_ones(direction: str) -> None:
     np.testing.assert_array_equal(o[:, 14], r[:, 14])  # crossings per period
     # the shortcut was taken (one period propagated) at in-contact points only, and at most of
     # them; without linear rows every point needs shooting plus its recorded period
-    took = o[:, 12] == 1
+    np.testing.assert_array_equal(took, o[:, 12] == 1)
     assert np.all(r[:, 12] >= 2)
     assert np.all(r[took, 14] == 0)
     in_contact = r[:, 14] == 0
@@ -102,3 +105,14 @@ def test_a_model_started_with_a_velocity_is_shot_from_it() -> None:
     np.testing.assert_array_equal(a.rms, b.rms)
     np.testing.assert_array_equal(a.contact_loss_fraction, b.contact_loss_fraction)
     assert a.contact_loss_fraction[0] > 0  # the start leads onto the contact-loss orbit
+
+
+def test_a_certified_point_reports_how_it_was_obtained() -> None:
+    from geardyn.solvers.fast import status as st
+    from geardyn.sweep import sweep
+
+    res = sweep(MODEL, SPEEDS[:4])
+    assert np.all(res.status == st.BACKLASH_IN_CONTACT)  # low speed: in contact all period
+    assert np.all(res.settled)
+    assert "drive contact all period" in res.message[0]
+    assert "shooting" not in res.message[0]

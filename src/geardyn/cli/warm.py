@@ -43,9 +43,11 @@ def kernels_for(built: Any, *, report: bool = False) -> list[str]:
     """The kernel groups a sweep (and with *report* the report: also the time history and the
     Floquet multipliers) of *built* needs. A linear level whose sweep may resolve contact loss
     (``sweep.contact_loss = "resolve"``) also gets the backlash kernels, so that they compile
-    beside the others instead of after them."""
+    beside the others instead of after them; a sweep long enough to run the linear kernel on
+    numba's threads (:data:`~geardyn.solvers.fast.engine.PARALLEL_POINTS` speeds) gets those."""
     from ..models import BacklashMesh, LoadDependentMesh
     from ..solvers import SOLVERS
+    from ..solvers.fast.engine import PARALLEL_POINTS, threads
     from ..solvers.fast.warm import groups_for
 
     model = built.one_dof
@@ -57,6 +59,8 @@ def kernels_for(built: Any, *, report: bool = False) -> list[str]:
     linear = not isinstance(model, BacklashMesh | LoadDependentMesh)
     if linear and built.case.sweep.contact_loss == "resolve" and "linear" in groups:
         groups.append("backlash")
+    if "linear" in groups and built.case.speed.points >= PARALLEL_POINTS and threads() > 1:
+        groups.append("threads")
     return groups
 
 

@@ -40,6 +40,10 @@ from ._freshness import refresh
 
 refresh(__name__)  # before the kernels below compile or load
 
+IN_CONTACT = -2
+"""Kernel status of a point whose orbit is the certified in-contact linear orbit (the codes of
+:func:`._backlash.backlash_point` are 0..9 and −1)."""
+
 
 @nb.njit(cache=True)
 def in_contact(
@@ -135,7 +139,8 @@ def backlash_sweep(
     status: np.ndarray,
 ) -> None:
     """The steady state at every mesh frequency of *rates*, in order, each point started
-    from the previous one (continuation); out[i], cross[i] and status[i] per point.
+    from the previous one (continuation); out[i], cross[i] and status[i] per point
+    (:data:`IN_CONTACT`, or the code of :func:`._backlash.backlash_point`).
 
     *lin* [i] holds the linear kernel's outputs of the in-contact mesh at rates[i] (NaN rows
     where there are none); they are used after an orbit in full contact, and at the first
@@ -149,14 +154,17 @@ def backlash_sweep(
             M, c, F, b, rates[i], K, psi0, dpsi, e0, amp, nu, ph, tol, lin[i], out[i],
             cross[i], plain,
         ):  # fmt: skip
-            status[i] = 0
+            status[i] = IN_CONTACT
         else:
             status[i] = backlash_point(
                 M, c, F, b, rates[i], K, psi0, dpsi, e0, amp, nu, ph, x, v, max_periods, tol,
                 out[i], cross[i],
             )  # fmt: skip
         follows_contact = (
-            status[i] == 0 and out[i, 14] == 0.0 and out[i, 10] == 0.0 and out[i, 11] == 0.0
+            (status[i] == 0 or status[i] == IN_CONTACT)
+            and out[i, 14] == 0.0
+            and out[i, 10] == 0.0
+            and out[i, 11] == 0.0
         )
         if math.isfinite(out[i, 8]):
             x, v = out[i, 8], out[i, 9]

@@ -410,9 +410,11 @@ def _backlash_sweep(
     crossings = tuple(
         cross[i, : int(min(o[i, 14], _backlash.MAX_CROSS))].copy() for i in range(s.size)
     )
-    # kernel codes: 0 shooting, 1 marching, 2..8 subharmonic order, 9 undamped, −1 not settled
+    # kernel codes: 0 shooting, 1 marching, 2..8 subharmonic order, 9 undamped, −1 not settled,
+    # −2 the certified in-contact orbit
     status = np.where(codes >= 0, codes + st.BACKLASH_SHOOTING, st.NOT_SETTLED).astype(np.int64)
-    settled = codes >= 0
+    status[codes == _bsweep.IN_CONTACT] = st.BACKLASH_IN_CONTACT
+    settled = (codes >= 0) | (codes == _bsweep.IN_CONTACT)
     status_order = o[:, 15].astype(np.int64)
     # the orbit's monodromy spans order·L mesh periods: report the multiplier per mesh period
     n_mesh = max(1, round(float(np.sum(a["dpsi"])) / TWO_PI))

@@ -36,6 +36,7 @@ NOT_SETTLED = -1
 NUMERICAL_SETTLED = 20
 NUMERICAL_NOT_SETTLED = 21
 NUMERICAL_FAILED = 22
+BACKLASH_IN_CONTACT = 23
 
 STATUS: Mapping[int, str] = {
     OK: "periodic steady state ({method})",
@@ -54,6 +55,8 @@ STATUS: Mapping[int, str] = {
     NUMERICAL_SETTLED: "settled after {periods} periods",
     NUMERICAL_NOT_SETTLED: "not settled after {max_periods} periods",
     NUMERICAL_FAILED: "failed",
+    BACKLASH_IN_CONTACT: "period-1 steady state in drive contact all period (the linear mesh's "
+    "closed form, certified by one event-located period; stable)",
 }
 """Text of every code; codes 12-18 are the backlash subharmonics of order code − 10."""
 
