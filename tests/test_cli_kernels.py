@@ -21,7 +21,7 @@ def test_the_default_case_needs_the_linear_and_backlash_kernels() -> None:
     assert kernels_for(_load("default")) == ["linear", "backlash"]
 
 
-@pytest.mark.parametrize("n, threaded", [(PARALLEL_POINTS - 1, False), (PARALLEL_POINTS, True)])
+@pytest.mark.parametrize(("n", "threaded"), [(PARALLEL_POINTS - 1, False), (PARALLEL_POINTS, True)])
 def test_a_long_sweep_also_needs_the_threaded_kernel(
     n: int, threaded: bool, monkeypatch: pytest.MonkeyPatch
 ) -> None:
