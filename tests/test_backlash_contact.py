@@ -116,3 +116,45 @@ def test_a_certified_point_reports_how_it_was_obtained() -> None:
     assert np.all(res.settled)
     assert "drive contact all period" in res.message[0]
     assert "shooting" not in res.message[0]
+
+
+def test_a_study_reuses_the_linear_rows_only_inside_its_context(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """engine.reusing_linear_rows: a repeated linear kernel call with the same inputs returns
+    the first call's outputs inside the context, and is computed again outside it."""
+    from geardyn.solvers.fast import _linear
+
+    calls = []
+    kernel = _linear.linear_batch
+    monkeypatch.setattr(_linear, "linear_batch", lambda *a: calls.append(1) or kernel(*a))
+    first = _linear_rows(SPEEDS)
+    again = _linear_rows(SPEEDS)
+    assert len(calls) == 2  # outside: always computed (a benchmark repeats calls)
+    with engine.reusing_linear_rows():
+        a = _linear_rows(SPEEDS)
+        b = _linear_rows(SPEEDS)
+        other = _linear_rows(SPEEDS[::-1])  # other inputs: computed
+        b[:] = 0.0  # a copy: the kept outputs are not the caller's array
+        c = _linear_rows(SPEEDS)
+    assert len(calls) == 4
+    for x in (a, c):
+        np.testing.assert_array_equal(x, first)
+    np.testing.assert_array_equal(again, first)
+    np.testing.assert_array_equal(other, first[::-1])
+
+
+def test_the_cli_study_sweeps_the_contact_model_as_a_direct_sweep() -> None:
+    """The default case sweeps its linear level, then the contact-loss model on the same
+    speeds, reusing the linear rows: the contact-loss results are those of a direct sweep."""
+    from geardyn.cli.commands import _load
+    from geardyn.study.sweeping import contact_loss_model, sweep_case, sweep_speeds
+    from geardyn.sweep import sweep
+
+    built = _load("default")
+    study = sweep_case(built)
+    model, _ = contact_loss_model(built)
+    direct = sweep(model, sweep_speeds(built))
+    assert study.contact
+    for name in ("rms", "peak_to_peak", "max_mesh_force", "status", "contact_loss_fraction"):
+        np.testing.assert_array_equal(getattr(study.contact[0], name), getattr(direct, name))

@@ -100,6 +100,7 @@ def test_iso_kv_overlay_matches_iso6336() -> None:
         )
         assert ov.dynamic_factor[i] == pytest.approx(ref.dynamic_factor, rel=1e-14, abs=0)
         assert ov.ranges[i] == ref.resonance_range
+        assert ov.resonance_ratio[i] == ref.resonance_ratio  # the same arithmetic, N = Ω1/Ω_E1
     assert set(ov.ranges) >= {"subcritical", "supercritical"}
     assert ov.range_edges["main resonance"] == pytest.approx(1.15 * ov.resonance_speed)
 

@@ -8,12 +8,15 @@ figure with constrained layout and :func:`save` writes it (PNG by default). Noth
 from __future__ import annotations
 
 import io
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.layout_engine import ConstrainedLayoutEngine
 
 __all__ = [
     "MS",
@@ -92,12 +95,39 @@ def headroom(ax: Axes, fraction: float = 0.3) -> None:
 def png_bytes(fig: Figure, *, dpi: int = 130) -> bytes:
     """The figure as PNG bytes."""
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi)
+    with _laid_out(fig, dpi):
+        fig.savefig(buf, format="png", dpi=dpi)
     return buf.getvalue()
+
+
+@contextmanager
+def _laid_out(fig: Figure, dpi: int) -> Iterator[None]:
+    """Within: *fig*'s constrained layout done once, at *dpi*, and the engine set aside.
+
+    A figure with a layout engine is drawn twice by ``savefig`` (once to lay it out, then
+    for the output); laid out ahead, at the resolution that savefig would lay it out at, it
+    is drawn once, to the same pixels (``tests/test_plot_layout.py``)."""
+    engine = fig.get_layout_engine()
+    if not isinstance(engine, ConstrainedLayoutEngine):
+        yield
+        return
+    own = fig.dpi
+    fig.set_dpi(dpi)
+    try:
+        engine.execute(fig)
+        fig.set_layout_engine(None)
+        yield
+    finally:
+        fig.set_layout_engine(engine)
+        fig.set_dpi(own)
 
 
 def save(fig: Figure, path: str | Path, *, dpi: int = 130) -> Path:
     """Write *fig* to *path* (format from the suffix)."""
     p = Path(path)
-    fig.savefig(p, dpi=dpi)
+    if p.suffix.lower() == ".png":
+        with _laid_out(fig, dpi):
+            fig.savefig(p, dpi=dpi)
+    else:  # vector formats lay out at 72 dpi: left to savefig
+        fig.savefig(p, dpi=dpi)
     return p

@@ -29,6 +29,7 @@ from .. import iso6336
 from ..errors import ConfigError
 from ..io import Built
 from ..models import BacklashMesh
+from ..solvers.fast.engine import reusing_linear_rows
 from ..sweep import (
     ResonanceMarkers,
     SweepResult,
@@ -252,26 +253,27 @@ def sweep_case(
             )
         return out
 
-    results = run(model, "", solver)
-    contact: list[SweepResult] = []
-    contact_what = ""
-    lost = sum(int(np.count_nonzero(contact_loss(r))) for r in results)
-    if lost and cfg.contact_loss == "resolve":
-        companion, contact_what = contact_loss_model(built)
-        why = fast_unsupported(companion)
-        if why is None:
-            contact = run(companion, "contact-", "fast")
-            back = max(float(np.nanmax(r.back_contact_fraction)) for r in contact)
-            if back > 0 and built.case.model.half_backlash is None:
+    with reusing_linear_rows():  # the contact-loss sweep's in-contact orbits are these
+        results = run(model, "", solver)
+        contact: list[SweepResult] = []
+        contact_what = ""
+        lost = sum(int(np.count_nonzero(contact_loss(r))) for r in results)
+        if lost and cfg.contact_loss == "resolve":
+            companion, contact_what = contact_loss_model(built)
+            why = fast_unsupported(companion)
+            if why is None:
+                contact = run(companion, "contact-", "fast")
+                back = max(float(np.nanmax(r.back_contact_fraction)) for r in contact)
+                if back > 0 and built.case.model.half_backlash is None:
+                    notes.append(
+                        "the one-sided contact-loss model reached the back flanks (|δ| > 1 mm): "
+                        "give model.half_backlash"
+                    )
+            else:
                 notes.append(
-                    "the one-sided contact-loss model reached the back flanks (|δ| > 1 mm): "
-                    "give model.half_backlash"
+                    f"the contact-loss model was not run ({why}); the linear model is invalid "
+                    "where its mesh force turns negative"
                 )
-        else:
-            notes.append(
-                f"the contact-loss model was not run ({why}); the linear model is invalid "
-                "where its mesh force turns negative"
-            )
     unstable = sum(int(np.count_nonzero(r.unstable)) for r in results)
     if unstable:
         notes.append(

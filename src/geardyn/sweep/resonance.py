@@ -144,27 +144,27 @@ def iso_overlay(
     s = chk.array1d("speeds", speeds, unit="rad/s", min_size=1)
     w = iso6336.unit_load(pair, pinion_torque, application_factor=application_factor)
     stiff = iso6336.single_tooth_stiffness(pair, unit_load=w)
-    res = [
-        iso6336.dynamic_factor(
-            pair,
-            pinion_speed=float(sp),
-            unit_load=w,
-            stiffness=stiff,
-            effective_base_pitch_deviation=effective_base_pitch_deviation,
-            effective_profile_form_deviation=effective_profile_form_deviation,
-            tip_relief=tip_relief,
-        )
-        for sp in s
-    ]
-    oe1 = res[0].resonance_speed
-    ns = res[0].lower_resonance_limit
+    # every speed-independent part (Ω_E1, N_S, B_p, B_f, B_k, C_v) once, checked, at the first
+    # speed; then N = Ω1/Ω_E1 and K_v(N) of method B at each (the arithmetic of dynamic_factor)
+    kv = iso6336.dynamic_factor(
+        pair,
+        pinion_speed=float(s[0]),
+        unit_load=w,
+        stiffness=stiff,
+        effective_base_pitch_deviation=effective_base_pitch_deviation,
+        effective_profile_form_deviation=effective_profile_form_deviation,
+        tip_relief=tip_relief,
+    )
+    oe1, ns = kv.resonance_speed, kv.lower_resonance_limit
+    ratio = [float(sp) / oe1 for sp in s]
+    factors = (kv.pitch_factor, kv.profile_factor, kv.tip_relief_factor, kv.coefficients)
     return IsoOverlay(
         resonance_speed=oe1,
         lower_limit=ns,
         speeds=s,
-        resonance_ratio=np.array([r.resonance_ratio for r in res]),
-        ranges=tuple(r.resonance_range for r in res),
-        dynamic_factor=np.array([r.dynamic_factor for r in res]),
+        resonance_ratio=np.array(ratio),
+        ranges=tuple(iso6336.resonance_range(n, unit_load=w) for n in ratio),
+        dynamic_factor=np.array([iso6336.evaluate_dynamic_factor(n, ns, *factors) for n in ratio]),
         range_edges={
             "subcritical": ns * oe1,
             "main resonance": 1.15 * oe1,

@@ -15,7 +15,9 @@ Nothing here integrates hundreds of transient periods: that is where the speed c
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
@@ -149,13 +151,51 @@ def run_linear(
         np.array(sets, np.int64).ravel(),
         out,
     )
+    memo = _REUSE.get()
+    key = _key(args[:-1]) if memo is not None else b""
+    if memo and key in memo:
+        return memo[key].copy()
     if r.size >= PARALLEL_POINTS and threads() > 1:
         from ._parallel import linear_batch_parallel
 
         linear_batch_parallel(*args, 4 * threads())
     else:
         _linear.linear_batch(*args)
+    if memo is not None and len(memo) < _REUSE_CALLS:
+        memo[key] = out.copy()
     return out
+
+
+_REUSE: ContextVar[dict[bytes, FloatArray] | None] = ContextVar("linear_reuse", default=None)
+_REUSE_CALLS = 4
+"""Kernel calls kept by :func:`reusing_linear_rows` (a sweep up and down: two)."""
+
+
+@contextmanager
+def reusing_linear_rows() -> Iterator[None]:
+    """Within this context a linear kernel call with the same inputs as an earlier one (of
+    the first few) returns a copy of its outputs instead of computing them again.
+
+    For a study that sweeps a linear mesh and then its contact-loss model on the same speeds
+    (``sweep.contact_loss = "resolve"``): that model's in-contact orbits are the linear ones,
+    the same kernel call (:func:`contact_arrays`). Off by default, so that repeated calls (a
+    benchmark) always compute."""
+    token = _REUSE.set({})
+    try:
+        yield
+    finally:
+        _REUSE.reset(token)
+
+
+def _key(arrays: tuple[NDArray[Any], ...]) -> bytes:
+    """A digest of the kernel's inputs: shapes, types and every byte."""
+    import hashlib
+
+    h = hashlib.blake2b(digest_size=20)
+    for a in arrays:
+        h.update(f"{a.dtype.str}{a.shape}".encode())
+        h.update(np.ascontiguousarray(a).tobytes())
+    return h.digest()
 
 
 PARALLEL_POINTS = 20000
