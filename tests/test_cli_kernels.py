@@ -31,3 +31,14 @@ def test_a_long_sweep_also_needs_the_threaded_kernel(
     assert ("threads" in kernels_for(_with_points(_load("default"), n))) is threaded
     monkeypatch.setenv("NUMBA_NUM_THREADS", "1")
     assert "threads" not in kernels_for(_with_points(_load("default"), n))
+
+
+def test_a_chunked_sweep_does_not_need_the_threaded_kernel(monkeypatch: pytest.MonkeyPatch) -> None:
+    """With a checkpoint or chunk_size the linear kernel runs per chunk (64 points): below
+    PARALLEL_POINTS, so the threads group is not compiled for nothing."""
+    monkeypatch.setenv("NUMBA_NUM_THREADS", "2")
+    built = _with_points(_load("default"), PARALLEL_POINTS)
+    for change in ({"chunk_size": 64}, {"checkpoint": "ck"}):
+        sweep = dataclasses.replace(built.case.sweep, **change)
+        chunked = dataclasses.replace(built, case=dataclasses.replace(built.case, sweep=sweep))
+        assert "threads" not in kernels_for(chunked)

@@ -24,14 +24,21 @@ def _kernel_imports(path: Path) -> set[str]:
     package = path.relative_to(ROOT).with_suffix("").parts[:-1]
     found = set()
     for node in ast.walk(ast.parse(path.read_text())):
-        if not isinstance(node, ast.ImportFrom) or node.level == 0:
+        if isinstance(node, ast.Import):
+            mods = [a.name.removeprefix("geardyn.") for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level == 0:
+                base = []
+                names = [(node.module or "").removeprefix("geardyn.")]
+            else:
+                base = list(package[: len(package) - node.level + 1])
+                names = [node.module] if node.module else [a.name for a in node.names]
+            if node.module:  # from .x import y: y may be a module too
+                names += [f"{node.module.removeprefix('geardyn.')}.{a.name}" for a in node.names]
+            mods = [".".join([*base, *n.split(".")]) for n in names]
+        else:
             continue
-        base = list(package[: len(package) - node.level + 1])
-        names = [node.module] if node.module else [a.name for a in node.names]
-        for name in names:
-            mod = ".".join([*base, *name.split(".")])
-            if mod in fr.DEPENDS:
-                found.add(mod)
+        found.update(m for m in mods if m in fr.DEPENDS)
     return found
 
 
@@ -45,14 +52,24 @@ def test_depends_is_the_kernel_imports() -> None:
     for path in ROOT.rglob("*.py"):
         text = path.read_text()
         mod = ".".join(path.relative_to(ROOT).with_suffix("").parts)
-        if "nb.njit" in text and _kernel_imports(path):
+        if "njit" in text and _kernel_imports(path):
             assert mod in fr.DEPENDS, f"{mod} calls kernel modules but is not in DEPENDS"
 
 
 def test_transitive_dependencies() -> None:
-    names = {p.stem for p in fr.dependencies("geardyn.solvers.fast._bsweep")}
-    assert names == {"_backlash", "_phasor", "_kernels"}
+    names = fr.dependencies("geardyn.solvers.fast._bsweep")
+    assert names == ["solvers.fast._backlash", "solvers.fast._kernels", "solvers.fast._phasor"]
     assert fr.dependencies("solvers.fast._kernels") == []
+
+
+def test_the_digest_takes_the_sources_as_imported(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A dependency edited after this process imported it: the stamp must describe the code
+    numba links against (the imported one), not the file on disk."""
+    deps = fr.dependencies("solvers.fast._bsweep")
+    on_disk = fr.digest(deps)
+    monkeypatch.setitem(fr._IMPORTED, "solvers.fast._kernels", "0" * 64)
+    assert fr.digest(deps) == on_disk
+    assert fr.digest(deps, imported=True) != on_disk
 
 
 def test_refresh_removes_only_the_stale_module(
@@ -102,16 +119,25 @@ def _probe(src: Path, cache: Path) -> dict[str, int]:
     return result
 
 
-def test_a_changed_callee_recompiles_its_caller(tmp_path: Path) -> None:
+@pytest.mark.parametrize("symlinked", [False, True])
+def test_a_changed_callee_recompiles_its_caller(tmp_path: Path, symlinked: bool) -> None:
     """End to end, in a copy of the package: after an edit of _kernels.py (whose compose,
     cs and multiplier _floquet's kernel calls), _floquet's kernel is compiled again instead
-    of loaded from numba's cache, which still holds the old one under its unchanged file."""
-    src = tmp_path / "src"
-    shutil.copytree(ROOT, src / "geardyn", ignore=shutil.ignore_patterns("__pycache__"))
+    of loaded from numba's cache, which still holds the old one under its unchanged file.
+    Also imported through a symlink: numba names the cache directory after the path as
+    imported, and the stamp must sit beside its index."""
+    real = tmp_path / "real"
+    shutil.copytree(ROOT, real / "geardyn", ignore=shutil.ignore_patterns("__pycache__"))
+    src = real
+    if symlinked:
+        src = tmp_path / "link"
+        src.symlink_to(real, target_is_directory=True)
     cache = tmp_path / "cache"
     assert _probe(src, cache)["hits"] == 0  # compiled
     assert _probe(src, cache)["hits"] == 1  # loaded: nothing changed
-    kernels = src / "geardyn" / "solvers" / "fast" / "_kernels.py"
+    (stamp,) = cache.rglob("_floquet.deps")
+    assert {p.parent for p in cache.rglob("_floquet.piecewise_monodromy-*.nbi")} == {stamp.parent}
+    kernels = real / "geardyn" / "solvers" / "fast" / "_kernels.py"
     kernels.write_text(kernels.read_text() + "\n# an edit\n")
     assert _probe(src, cache)["hits"] == 0  # compiled again: its callee changed
     assert _probe(src, cache)["hits"] == 1

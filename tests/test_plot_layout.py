@@ -53,3 +53,16 @@ def test_the_figure_keeps_its_layout_engine_and_dpi(tmp_path) -> None:  # type: 
     np.testing.assert_array_equal(
         _pixels((tmp_path / "f.png").read_bytes()), _pixels(_reference(_figure(), 150))
     )
+
+
+def test_the_figure_is_drawn_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    from matplotlib.figure import Figure
+
+    draws = []
+    draw = Figure.draw
+    monkeypatch.setattr(Figure, "draw", lambda self, r: draws.append(1) or draw(self, r))
+    _reference(_figure(), 100)
+    assert len(draws) == 2  # matplotlib's savefig of a constrained-layout figure: twice
+    draws.clear()
+    png_bytes(_figure(), dpi=100)
+    assert len(draws) == 1

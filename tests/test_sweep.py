@@ -103,6 +103,16 @@ def test_iso_kv_overlay_matches_iso6336() -> None:
         assert ov.resonance_ratio[i] == ref.resonance_ratio  # the same arithmetic, N = Ω1/Ω_E1
     assert set(ov.ranges) >= {"subcritical", "supercritical"}
     assert ov.range_edges["main resonance"] == pytest.approx(1.15 * ov.resonance_speed)
+    for bad in ([100.0, 0.0], [100.0, -5.0], [100.0, math.nan]):
+        with pytest.raises(InputError, match="speeds"):
+            iso_overlay(
+                pair,
+                bad,
+                pinion_torque=200.0,
+                effective_base_pitch_deviation=8e-6,
+                effective_profile_form_deviation=7e-6,
+                tip_relief=2e-6,
+            )
 
 
 def test_backlash_up_and_down_sweeps_show_hysteresis() -> None:

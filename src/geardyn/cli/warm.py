@@ -59,7 +59,10 @@ def kernels_for(built: Any, *, report: bool = False) -> list[str]:
     linear = not isinstance(model, BacklashMesh | LoadDependentMesh)
     if linear and built.case.sweep.contact_loss == "resolve" and "linear" in groups:
         groups.append("backlash")
-    if "linear" in groups and built.case.speed.points >= PARALLEL_POINTS and threads() > 1:
+    cfg = built.case.sweep
+    one_batch = cfg.checkpoint is None and cfg.executor == "serial" and cfg.chunk_size is None
+    long = one_batch and built.case.speed.points >= PARALLEL_POINTS
+    if "linear" in groups and long and threads() > 1:  # one kernel call, on numba's threads
         groups.append("threads")
     return groups
 

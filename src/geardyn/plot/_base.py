@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import io
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from pathlib import Path
 from typing import Any
 
@@ -108,13 +108,15 @@ def _laid_out(fig: Figure, dpi: int) -> Iterator[None]:
     for the output); laid out ahead, at the resolution that savefig would lay it out at, it
     is drawn once, to the same pixels (``tests/test_plot_layout.py``)."""
     engine = fig.get_layout_engine()
-    if not isinstance(engine, ConstrainedLayoutEngine):
-        yield
+    manager = getattr(fig.canvas, "manager", None)
+    if not isinstance(engine, ConstrainedLayoutEngine) or manager is not None or not fig.axes:
+        yield  # pyplot's figures (a window to keep) and empty ones: savefig as it is
         return
     own = fig.dpi
     fig.set_dpi(dpi)
     try:
-        engine.execute(fig)
+        with suppress(ValueError):  # as Figure.draw: a layout it cannot solve is left as is
+            engine.execute(fig)
         fig.set_layout_engine(None)
         yield
     finally:

@@ -56,9 +56,10 @@ FIELDS = (
     "v0",
 )
 FLAGS = ("settled", "unstable")
-CHUNK_FORMAT = "chunks with status codes (2)"
-"""Part of the checkpoint fingerprint: chunks of an older layout (per-point messages) belong to
-a different sweep and are refused, not half-read."""
+CHUNK_FORMAT = "chunks with status codes (3)"
+"""Part of the checkpoint fingerprint: chunks of an older layout (per-point messages; (2):
+before the in-contact backlash status) belong to a different sweep and are refused, not
+half-read or mixed."""
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -141,7 +141,7 @@ def iso_overlay(
     """
     from .. import iso6336
 
-    s = chk.array1d("speeds", speeds, unit="rad/s", min_size=1)
+    s = chk.speeds("speeds", speeds)  # every speed > 0: only the first is checked below
     w = iso6336.unit_load(pair, pinion_torque, application_factor=application_factor)
     stiff = iso6336.single_tooth_stiffness(pair, unit_load=w)
     # every speed-independent part (Ω_E1, N_S, B_p, B_f, B_k, C_v) once, checked, at the first

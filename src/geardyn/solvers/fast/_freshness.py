@@ -25,8 +25,12 @@ from pathlib import Path
 
 __all__ = ["DEPENDS", "cache_dir", "digest", "is_fresh", "refresh"]
 
-_ROOT = Path(__file__).resolve().parents[2]
-"""The ``geardyn`` package directory."""
+_ROOT = Path(os.path.abspath(__file__)).parents[2]
+"""The ``geardyn`` package directory, as imported: not resolved, because numba names a cache
+directory after the source path as imported (through any symlink)."""
+
+_IMPORTED: dict[str, str] = {}
+"""Kernel module -> the digest of its source as this process imported it (:func:`refresh`)."""
 
 DEPENDS: dict[str, tuple[str, ...]] = {
     "solvers.fast._kernels": (),
@@ -52,8 +56,8 @@ def _file(module: str) -> Path:
     return _ROOT.joinpath(*_name(module).split(".")).with_suffix(".py")
 
 
-def dependencies(module: str) -> list[Path]:
-    """Source files of every kernel module *module* depends on, directly or not."""
+def dependencies(module: str) -> list[str]:
+    """Every kernel module *module* depends on, directly or not (sorted)."""
     seen: set[str] = set()
     todo = list(DEPENDS[_name(module)])
     while todo:
@@ -61,15 +65,22 @@ def dependencies(module: str) -> list[Path]:
         if m not in seen:
             seen.add(m)
             todo.extend(DEPENDS[m])
-    return [_file(m) for m in sorted(seen)]
+    return sorted(seen)
 
 
-def digest(files: Iterable[Path]) -> str:
-    """SHA-256 over the names and contents of *files* (in the order given)."""
+def _source(module: str) -> str:
+    return hashlib.sha256(_file(module).read_bytes()).hexdigest()
+
+
+def digest(modules: Iterable[str], *, imported: bool = False) -> str:
+    """SHA-256 over the names and sources of the kernel *modules*; with *imported*, each
+    source as this process imported it (when it did), so that a file edited since then is
+    not taken for the code numba links against."""
     h = hashlib.sha256()
-    for f in files:
-        h.update(f.name.encode())
-        h.update(f.read_bytes())
+    for m in modules:
+        h.update(m.encode())
+        seen = _IMPORTED.get(m) if imported else None
+        h.update((seen or _source(m)).encode())
     return h.hexdigest()
 
 
@@ -105,27 +116,33 @@ def is_fresh(module: str) -> bool:
     stamp = _stamp(module, where)
     try:
         return stamp.read_text() == digest(deps)
-    except OSError:
+    except (OSError, UnicodeDecodeError):
         return False
 
 
 def refresh(module: str) -> bool:
     """Remove the cached kernels of *module* when its dependencies changed since they were
     written (or when that is unknown); returns True when files were removed. Called by each
-    kernel module before its kernels are compiled or loaded; never raises for a cache it
+    kernel module before its kernels are compiled or loaded (its dependencies are imported
+    by then: their sources as imported enter the digest); never raises for a cache it
     cannot read or write (numba then compiles without caching, as it would anyway)."""
-    deps = dependencies(module)
+    name = _name(module)
+    try:
+        _IMPORTED[name] = _source(name)
+    except OSError:
+        return False
+    deps = dependencies(name)
     if not deps:
         return False
     try:
-        where = cache_dir(_file(module))
+        where = cache_dir(_file(name))
         if where is None:
             return False
-        stamp = _stamp(module, where)
-        want = digest(deps)
-        if stamp.exists() and stamp.read_text() == want:
+        stamp = _stamp(name, where)
+        want = digest(deps, imported=True)
+        if stamp.exists() and stamp.read_bytes() == want.encode():
             return False
-        stem = _file(module).stem
+        stem = _file(name).stem
         stale = [p for p in where.glob(f"{stem}.*") if p.suffix in (".nbi", ".nbc")]
         for p in stale:
             p.unlink(missing_ok=True)

@@ -23,6 +23,10 @@ import math
 import numba as nb
 import numpy as np
 
+from ._freshness import refresh
+
+refresh(__name__)  # records the source this process compiles or loads (see _freshness)
+
 # 10-point Gauss–Legendre nodes/weights on [-1, 1] (numpy.polynomial.legendre.leggauss(10))
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(10)
 GL_X = np.ascontiguousarray(_GL_X)

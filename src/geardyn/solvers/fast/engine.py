@@ -179,7 +179,23 @@ def reusing_linear_rows() -> Iterator[None]:
     For a study that sweeps a linear mesh and then its contact-loss model on the same speeds
     (``sweep.contact_loss = "resolve"``): that model's in-contact orbits are the linear ones,
     the same kernel call (:func:`contact_arrays`). Off by default, so that repeated calls (a
-    benchmark) always compute."""
+    benchmark) always compute.
+
+    Examples
+    --------
+    >>> from geardyn.models import BacklashMesh, KuboMesh
+    >>> from geardyn.stiffness import RectangularStiffness
+    >>> from geardyn.sweep import sweep
+    >>> mesh = dict(mass=0.74, mesh_force=3333.0, teeth_pinion=28, damping_ratio=0.05,
+    ...             stiffness=RectangularStiffness(single_pair_stiffness=2.5e8,
+    ...                                            contact_ratio=1.6))
+    >>> speeds = [20.0, 40.0, 60.0]  # rad/s: the teeth stay in contact
+    >>> with reusing_linear_rows():
+    ...     linear = sweep(KuboMesh(**mesh), speeds)
+    ...     contact = sweep(BacklashMesh(**mesh, backlash=1e-3), speeds)  # reuses the rows
+    >>> bool(np.all(contact.rms == linear.rms)), contact.message[0][:34]
+    (True, 'period-1 steady state in drive con')
+    """
     token = _REUSE.set({})
     try:
         yield

@@ -58,7 +58,9 @@ STATUS: Mapping[int, str] = {
     BACKLASH_IN_CONTACT: "period-1 steady state in drive contact all period (the linear mesh's "
     "closed form, certified by one event-located period; stable)",
 }
-"""Text of every code; codes 12-18 are the backlash subharmonics of order code − 10."""
+"""Text of every code; codes 12-18 are the backlash subharmonics of order code − 10. The
+backlash codes are 10-19 and 23 (:data:`BACKLASH_IN_CONTACT`, added after the numerical ones:
+codes are never renumbered)."""
 
 
 def _text(code: int, method: str, periods: float, max_periods: int | None) -> str:

@@ -59,7 +59,7 @@ _COMPILE_SECONDS = {
 }
 """Compile time of each group [s, one idle core; threads: rough] — only to order the work."""
 
-_HERE = Path(__file__).resolve().parent
+_HERE = Path(os.path.abspath(__file__)).parent  # as imported: see _freshness._ROOT
 
 
 def cached(group: str) -> bool:
