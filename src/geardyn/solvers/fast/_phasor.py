@@ -25,13 +25,16 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
+from numba.extending import register_jitable
 
 from ._freshness import refresh
 from ._kernels import cs, transition
 
 refresh(__name__)  # before the kernels below compile or load
+# inner functions are register_jitable: compiled into the calling kernel's code, not each
+# into a library of its own that numba optimises and emits again with its whole call tree
+# (the linear and backlash groups compile 25-30 % faster; results bit-identical, checked)
 
 RESYNC = 32
 """Steps between two exact evaluations of the closed form."""
@@ -42,7 +45,7 @@ N_ST = 8
 XC = _XC
 
 
-@nb.njit(cache=True)
+@register_jitable
 def free_coeffs(tau: float, M: float, c: float) -> tuple[float, float, float]:
     """(s(τ), g(τ), e^{−2στ}) of the free motion ξ = x_a + v_a s + (F/M) g, ξ' = v_a e + (F/M) s."""
     sig2 = c / M  # 2σ
@@ -56,7 +59,7 @@ def free_coeffs(tau: float, M: float, c: float) -> tuple[float, float, float]:
     return sn, gg, math.exp(-u)
 
 
-@nb.njit(cache=True)
+@register_jitable
 def rotations(dpsi: float, nu: np.ndarray, wr: np.ndarray, wi: np.ndarray) -> None:
     """w_k = e^{iν_k·dpsi}, in place."""
     for k in range(nu.size):
@@ -65,7 +68,7 @@ def rotations(dpsi: float, nu: np.ndarray, wr: np.ndarray, wi: np.ndarray) -> No
         wi[k] = math.sin(a)
 
 
-@nb.njit(cache=True)
+@register_jitable
 def start(
     st: np.ndarray,
     r: int,
@@ -91,7 +94,7 @@ def start(
     one_step(st[_F00:], r, h, K, M, c, F)
 
 
-@nb.njit(cache=True)
+@register_jitable
 def one_step(m: np.ndarray, r: int, h: float, K: float, M: float, c: float, F: float) -> None:
     """m[:4] = the map over h: Φ(h) in contact, (s(h), g(h), e^{−2σh}, F/M) apart."""
     if r != 0:
@@ -101,7 +104,7 @@ def one_step(m: np.ndarray, r: int, h: float, K: float, M: float, c: float, F: f
         m[0], m[1], m[2], m[3] = sn, gg, e, F / M
 
 
-@nb.njit(cache=True)
+@register_jitable
 def exact(
     st: np.ndarray,
     tau: float,
@@ -134,13 +137,13 @@ def exact(
     return vs * sn + f * gg, vs * e + f * sn
 
 
-@nb.njit(cache=True)
+@register_jitable
 def step(st: np.ndarray, p: float, q: float) -> tuple[float, float]:
     """One step of the sampler state (p, q)."""
     return apply(st[_R] != 0, st[_F00], st[_F01], st[_F10], st[_F11], p, q)
 
 
-@nb.njit(cache=True)
+@register_jitable
 def apply(
     contact: bool, m0: float, m1: float, m2: float, m3: float, p: float, q: float
 ) -> tuple[float, float]:
@@ -150,7 +153,7 @@ def apply(
     return p + q * m0 + m3 * m1, q * m2 + m3 * m0
 
 
-@nb.njit(cache=True)
+@register_jitable
 def advance(zr: np.ndarray, zi: np.ndarray, wr: np.ndarray, wi: np.ndarray) -> None:
     """z_k ← z_k·w_k."""
     for k in range(zr.size):
@@ -159,7 +162,7 @@ def advance(zr: np.ndarray, zi: np.ndarray, wr: np.ndarray, wi: np.ndarray) -> N
         zi[k] = a * wi[k] + bb * wr[k]
 
 
-@nb.njit(cache=True)
+@register_jitable
 def sample(
     st: np.ndarray,
     p: float,
@@ -195,13 +198,13 @@ NSLOT = 4
 share one: in a period without contact changes, one per kind of stiffness segment)."""
 
 
-@nb.njit(cache=True)
+@register_jitable
 def slot_size(nq: int, nh: int) -> int:
     """Length of one node table for nq nodes per sub-interval and nh harmonics."""
     return 3 + 2 * nh + 4 + 2 * nh + (3 + 2 * nh) * 3 * nq
 
 
-@nb.njit(cache=True)
+@register_jitable
 def node_table(
     tabs: np.ndarray,
     r: int,
@@ -244,8 +247,9 @@ def node_table(
     tabs[NSLOT, 0] = s + 1
     row = tabs[s]
     row[0], row[1], row[2] = r, K, h
-    row[3 : 3 + nh] = hre
-    row[3 + nh : 3 + 2 * nh] = him
+    for k in range(nh):  # a loop, not a slice assignment: that would compile numba's
+        row[3 + k] = hre[k]  # shape-mismatch message (string formatting), seconds of compile
+        row[3 + nh + k] = him[k]
     o = 3 + 2 * nh
     one_step(row[o:], r, h, K, M, c, F)
     rotations(rate * h, nu, row[o + 4 : o + 4 + nh], row[o + 4 + nh : o + 4 + 2 * nh])
@@ -306,7 +310,7 @@ def node_table(
     return row
 
 
-@nb.njit(cache=True)
+@register_jitable
 def nodes_at(
     row: np.ndarray, nq: int, p: float, pv: float, zr: np.ndarray, zi: np.ndarray, out: np.ndarray
 ) -> None:
@@ -324,7 +328,7 @@ def nodes_at(
             out[col] += a * row[ra + col] + bb * row[rb + col]
 
 
-@nb.njit(cache=True)
+@register_jitable
 def base_step(
     row: np.ndarray, contact: bool, p: float, pv: float, zr: np.ndarray, zi: np.ndarray
 ) -> tuple[float, float]:
@@ -339,7 +343,7 @@ def base_step(
     return apply(contact, row[o], row[o + 1], row[o + 2], row[o + 3], p, pv)
 
 
-@nb.njit(cache=True)
+@register_jitable
 def state_and_te(
     r: int,
     tau: float,
