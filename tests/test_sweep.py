@@ -80,14 +80,10 @@ def test_iso_kv_overlay_matches_iso6336() -> None:
     g = dict(module=0.003, face_width=0.03)
     pair = GearPair(pinion=Gear(teeth=20, **g), wheel=Gear(teeth=60, **g))
     speeds = np.linspace(200.0, 4000.0, 9)
-    ov = iso_overlay(
-        pair,
-        speeds,
-        pinion_torque=200.0,
-        effective_base_pitch_deviation=8e-6,
-        effective_profile_form_deviation=7e-6,
-        tip_relief=2e-6,
+    deviations = dict(
+        effective_base_pitch_deviation=8e-6, effective_profile_form_deviation=7e-6, tip_relief=2e-6
     )
+    ov = iso_overlay(pair, speeds, pinion_torque=200.0, **deviations)
     w = unit_load(pair, 200.0)
     for i, sp in enumerate(speeds):
         ref = dynamic_factor(
@@ -105,14 +101,7 @@ def test_iso_kv_overlay_matches_iso6336() -> None:
     assert ov.range_edges["main resonance"] == pytest.approx(1.15 * ov.resonance_speed)
     for bad in ([100.0, 0.0], [100.0, -5.0], [100.0, math.nan]):
         with pytest.raises(InputError, match="speeds"):
-            iso_overlay(
-                pair,
-                bad,
-                pinion_torque=200.0,
-                effective_base_pitch_deviation=8e-6,
-                effective_profile_form_deviation=7e-6,
-                tip_relief=2e-6,
-            )
+            iso_overlay(pair, bad, pinion_torque=200.0, **deviations)
 
 
 def test_backlash_up_and_down_sweeps_show_hysteresis() -> None:

@@ -106,7 +106,7 @@ def _laid_out(fig: Figure, dpi: int) -> Iterator[None]:
 
     A figure with a layout engine is drawn twice by ``savefig`` (once to lay it out, then
     for the output); laid out ahead, at the resolution that savefig would lay it out at, it
-    is drawn once, to the same pixels (``tests/test_plot_layout.py``)."""
+    is drawn once, to the same pixels (tested at several dpi)."""
     engine = fig.get_layout_engine()
     manager = getattr(fig.canvas, "manager", None)
     if not isinstance(engine, ConstrainedLayoutEngine) or manager is not None or not fig.axes:

@@ -45,7 +45,7 @@ DEPENDS: dict[str, tuple[str, ...]] = {
     "continuation._kernel": ("solvers.fast._backlash", "solvers.fast._kernels"),
 }
 """Kernel module (relative to ``geardyn``) -> the kernel modules whose compiled functions it
-calls directly (checked against the imports in ``tests/test_kernel_freshness.py``)."""
+calls directly (a test of the suite checks it against the imports of each module)."""
 
 
 def _name(module: str) -> str:
