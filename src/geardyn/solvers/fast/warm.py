@@ -50,14 +50,16 @@ GROUPS: dict[str, tuple[str, tuple[str, ...]]] = {
 """group -> (module of geardyn.solvers.fast, its entry kernels)."""
 
 _COMPILE_SECONDS = {
-    "backlash": 21.0,
-    "linear": 10.3,
-    "smooth": 4.1,
-    "history": 2.7,
-    "floquet": 1.4,
-    "threads": 1.0,
+    "backlash": 42.7,
+    "linear": 22.2,
+    "threads": 20.6,
+    "smooth": 11.7,
+    "history": 3.8,
+    "floquet": 2.4,
 }
-"""Compile time of each group [s, one idle core; threads: rough] — only to order the work."""
+"""Compile time of each group [s, one core of this project's machine on 2026-12-24; threads
+with linear cached] — only to order the work: the longest first, and threads after linear,
+whose compiled point kernel it links (started beside linear it would compile that too)."""
 
 _HERE = Path(os.path.abspath(__file__)).parent  # as imported: see _freshness._ROOT
 
