@@ -51,3 +51,12 @@ speed = "3000 rpm"
 """
 """A small 20/40-tooth case file (m = 3 mm, b = 20 mm, 100 N·m, 3000 rpm) for the front-end
 tests; [speed] is its last table, so keys appended to it land there."""
+
+
+def run_python(code: str) -> Any:
+    """``python -c code`` in a fresh interpreter (what a new process imports), checked; its
+    CompletedProcess with text stdout and stderr."""
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -26,7 +26,7 @@ import numpy as np
 import pytest
 
 import expm_reference
-from cases import COMMON, SMALL_CASE, WN, Z1, K
+from cases import COMMON, SMALL_CASE, WN, Z1, K, run_python
 from geardyn import solve
 from geardyn.excitation import MeshHarmonics
 from geardyn.models import BacklashMesh, KuboMesh
@@ -506,8 +506,7 @@ def test_import_geardyn_loads_no_heavy_module() -> None:
         "heavy = ('scipy', 'pint', 'numba', 'matplotlib', 'sympy', 'dask', 'tqdm')\n"
         "print(sorted({m.split('.')[0] for m in sys.modules if m.split('.')[0] in heavy}))"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "[]"
+    assert run_python(code).stdout.strip() == "[]"
 
 
 def test_quick_units_match_pint() -> None:

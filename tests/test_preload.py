@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
+from cases import run_python
 from geardyn.cli._preload import PLOTTING
 
 
@@ -14,7 +12,7 @@ def test_preload_imports_the_plotting_stack_in_a_fresh_process() -> None:
         "assert 'matplotlib' not in sys.modules; t = preload(); t.join(); "
         f"print(all(m in sys.modules for m in {PLOTTING!r}))"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    out = run_python(code)
     assert out.stdout.strip() == "True"
 
 
@@ -26,6 +24,6 @@ def test_a_module_that_cannot_be_imported_is_left_to_the_caller() -> None:
         "preload(('geardyn_no_such_module', 'matplotlib.figure')).join(); "
         "print('matplotlib' in sys.modules)"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    out = run_python(code)
     assert out.stdout.strip() == "False"
     assert out.stderr == ""

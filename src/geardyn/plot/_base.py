@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import io
 from collections.abc import Iterator
-from contextlib import contextmanager, suppress
+from contextlib import contextmanager, nullcontext, suppress
 from pathlib import Path
 from typing import Any
 
@@ -127,9 +127,7 @@ def _laid_out(fig: Figure, dpi: int) -> Iterator[None]:
 def save(fig: Figure, path: str | Path, *, dpi: int = 130) -> Path:
     """Write *fig* to *path* (format from the suffix)."""
     p = Path(path)
-    if p.suffix.lower() == ".png":
-        with _laid_out(fig, dpi):
-            fig.savefig(p, dpi=dpi)
-    else:  # vector formats lay out at 72 dpi: left to savefig
+    # vector formats lay out at 72 dpi: left to savefig
+    with _laid_out(fig, dpi) if p.suffix.lower() == ".png" else nullcontext():
         fig.savefig(p, dpi=dpi)
     return p

@@ -36,9 +36,7 @@ from ._kernels import (
 )
 
 refresh(__name__)  # before the kernels below compile or load
-# inner functions are register_jitable: compiled into the calling kernel's code, not each
-# into a library of its own that numba optimises and emits again with its whole call tree
-# (the linear and backlash groups compile 25-30 % faster; results bit-identical, checked)
+# inner functions: register_jitable (compiled into the entry kernels, see .warm)
 
 N_OUT_B = 16
 """rms, mean, ptp, x_max, x_min, f_max, f_min, mu, x0, v0, loss, back, periods, impacts,

@@ -40,9 +40,7 @@ from ._backlash import (
 from ._freshness import refresh
 
 refresh(__name__)  # before the kernels below compile or load
-# inner functions are register_jitable: compiled into the calling kernel's code, not each
-# into a library of its own that numba optimises and emits again with its whole call tree
-# (the linear and backlash groups compile 25-30 % faster; results bit-identical, checked)
+# inner functions: register_jitable (compiled into the entry kernels, see .warm)
 
 IN_CONTACT = -2
 """Kernel status of a point whose orbit is the certified in-contact linear orbit (the codes of

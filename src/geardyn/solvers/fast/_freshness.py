@@ -100,24 +100,26 @@ def cache_dir(py_file: str | Path) -> Path | None:
         return None
 
 
-def _stamp(module: str, directory: Path) -> Path:
-    return directory / f"{_file(module).stem}.deps"
+def _check(module: str, *, imported: bool) -> tuple[Path, str, bool] | None:
+    """(the stamp file of *module*, the digest it should hold, does it hold it), or None when
+    nothing is to check (no dependencies, or no cache)."""
+    deps = dependencies(module)
+    where = cache_dir(_file(module)) if deps else None
+    if where is None:
+        return None
+    stamp = where / f"{_file(module).stem}.deps"
+    want = digest(deps, imported=imported)
+    try:
+        return stamp, want, stamp.read_bytes() == want.encode()
+    except OSError:
+        return stamp, want, False
 
 
 def is_fresh(module: str) -> bool:
     """Was the cache of *module* written against its dependencies as they are now? (True
     for a module without dependencies: numba's own stamp covers it.)"""
-    deps = dependencies(module)
-    if not deps:
-        return True
-    where = cache_dir(_file(module))
-    if where is None:
-        return True
-    stamp = _stamp(module, where)
-    try:
-        return stamp.read_text() == digest(deps)
-    except (OSError, UnicodeDecodeError):
-        return False
+    state = _check(module, imported=False)
+    return state is None or state[2]
 
 
 def refresh(module: str) -> bool:
@@ -129,21 +131,12 @@ def refresh(module: str) -> bool:
     name = _name(module)
     try:
         _IMPORTED[name] = _source(name)
-    except OSError:
-        return False
-    deps = dependencies(name)
-    if not deps:
-        return False
-    try:
-        where = cache_dir(_file(name))
-        if where is None:
+        state = _check(name, imported=True)
+        if state is None or state[2]:
             return False
-        stamp = _stamp(name, where)
-        want = digest(deps, imported=True)
-        if stamp.exists() and stamp.read_bytes() == want.encode():
-            return False
+        stamp, want, _ = state
         stem = _file(name).stem
-        stale = [p for p in where.glob(f"{stem}.*") if p.suffix in (".nbi", ".nbc")]
+        stale = [p for p in stamp.parent.glob(f"{stem}.*") if p.suffix in (".nbi", ".nbc")]
         for p in stale:
             p.unlink(missing_ok=True)
         tmp = stamp.with_name(f"{stamp.name}.{os.getpid()}.tmp")

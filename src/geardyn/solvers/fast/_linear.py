@@ -47,9 +47,7 @@ from ._freshness import refresh
 from ._kernels import GL_W, GL_X, compose, cs, fixed_point, multiplier
 
 refresh(__name__)  # before the kernels below compile or load
-# inner functions are register_jitable: compiled into the calling kernel's code, not each
-# into a library of its own that numba optimises and emits again with its whole call tree
-# (the linear and backlash groups compile 25-30 % faster; results bit-identical, checked)
+# inner functions: register_jitable (compiled into the entry kernels, see .warm)
 
 N_OUT = 11
 """Outputs per point: rms, mean, ptp, x_max, x_min, f_max, f_min, mu, x0, v0, mu_tol."""
@@ -426,15 +424,13 @@ def _extrema(
             col = e // 2
             s = 1.0 if e % 2 == 0 else -1.0
             margin = seg[j, 15 + col]
-            lim = s * (best0 if e == 0 else (best1 if e == 1 else (best2 if e == 2 else best3)))
             known, qk, ck = -1, 0.0, 0.0  # the sample whose (f', f'') are in (qk, ck)
             for i in range(N):
                 # step [τ_i, τ_i+1]: on it f <= max(f_i, f_i+1) + Δ²/8·max|f''| (the chord
                 # plus the interpolation bound), so only steps within the margin of the best
                 # value so far can hold the extremum; each is scanned whole (a maximum next to
                 # a minimum inside one step gives no discrete local maximum of the samples)
-                lim = max(lim, s * out[3 + e])
-                if max(s * val[i0 + i, col], s * val[i0 + i + 1, col]) + margin < lim:
+                if max(s * val[i0 + i, col], s * val[i0 + i + 1, col]) + margin < s * out[3 + e]:
                     continue
                 # a maximum inside needs s·f' to fall through zero, or (a pair) s·f'' to
                 # change sign while s·f' keeps its sign: exact slopes at both samples first

@@ -32,9 +32,7 @@ from ._freshness import refresh
 from ._kernels import cs, transition
 
 refresh(__name__)  # before the kernels below compile or load
-# inner functions are register_jitable: compiled into the calling kernel's code, not each
-# into a library of its own that numba optimises and emits again with its whole call tree
-# (the linear and backlash groups compile 25-30 % faster; results bit-identical, checked)
+# inner functions: register_jitable (compiled into the entry kernels, see .warm)
 
 RESYNC = 32
 """Steps between two exact evaluations of the closed form."""

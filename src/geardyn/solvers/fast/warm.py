@@ -15,6 +15,12 @@ floquet     piecewise-constant monodromy (:mod:`._floquet`)          stability c
 threads     the linear kernel on numba's threads (:mod:`._parallel`) large batches
 ==========  =====================================================  ===============================
 
+The inner functions of the linear and backlash kernels are ``register_jitable``: compiled
+into their entry kernel, not each into a library of its own, which numba would optimise and
+emit again with its whole call tree (those groups compile 25–30 % faster, with bit-identical
+results). ``_linear.run_points`` keeps a cached dispatcher of its own, which the threads group
+links.
+
 :func:`warm` compiles the groups that are not cached yet, each in its own process and as
 many at a time as there are CPUs, so the first run waits for the slowest group, not for the
 sum.
