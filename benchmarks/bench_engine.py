@@ -250,6 +250,21 @@ def startup_case() -> None:
     t_import = statistics.median(imports)
     print(f"import geardyn: {t_import:.3f} s (median of 5 processes)")
     target("import geardyn", f"{t_import:.3f} s", "< 0.5 s", t_import < 0.5)
+    light = {}
+    for args in (["--version"], ["info", "default"], ["schema"]):
+        _run([geardyn, *args], env)
+        light[" ".join(args)] = statistics.median(_run([geardyn, *args], env)[0] for _ in range(5))
+    slowest = max(light, key=light.__getitem__)
+    print(
+        "commands that compute little (median of 5): "
+        + ", ".join(f"geardyn {k} {v:.2f} s" for k, v in light.items())
+    )
+    target(
+        f"light command (slowest: {slowest})",
+        f"{light[slowest]:.2f} s",
+        "about 1 s (≤ 1 s)",
+        light[slowest] <= 1.0,
+    )
     with tempfile.TemporaryDirectory() as d:
         cmd = [geardyn, "sweep", "default", "--out", d, "--no-progress"]
         _run(cmd, env)  # warm: kernels cached, files written once

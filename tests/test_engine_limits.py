@@ -509,6 +509,25 @@ def test_import_geardyn_loads_no_heavy_module() -> None:
     assert run_python(code).stdout.strip() == "[]"
 
 
+@pytest.mark.parametrize("argv", [["info", "default"], ["schema"], ["--version"]])
+def test_light_commands_load_no_heavy_module(argv: list[str]) -> None:
+    # Issue 10 item 4, "a CLI command that computes little starts in about a second": info
+    # took 1.5 s (numba, through the LTCA modules geardyn.study imported eagerly) and schema
+    # 2.1 s (pint's registry, for three display units the quick table lacked); 0.9 s each now.
+    code = (
+        "import sys, io, contextlib\n"
+        "from geardyn.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    try:\n"
+        f"        main({argv!r})\n"
+        "    except SystemExit:\n"
+        "        pass\n"
+        "heavy = ('scipy', 'pint', 'numba', 'matplotlib', 'sympy', 'dask', 'tqdm')\n"
+        "print(sorted({m.split('.')[0] for m in sys.modules if m.split('.')[0] in heavy}))"
+    )
+    assert run_python(code).stdout.strip() == "[]"
+
+
 def test_quick_units_match_pint() -> None:
     # The pint-free fast path of common unit strings gives pint's numbers exactly.
     from geardyn import units

@@ -141,3 +141,36 @@ def test_a_changed_callee_recompiles_its_caller(tmp_path: Path, symlinked: bool)
     kernels.write_text(kernels.read_text() + "\n# an edit\n")
     assert _probe(src, cache)["hits"] == 0  # compiled again: its callee changed
     assert _probe(src, cache)["hits"] == 1
+
+
+_CACHED = """
+import json
+from geardyn.solvers.fast import warm
+print(json.dumps({"cached": warm.cached("floquet")}))
+"""
+
+
+def test_cached_sees_an_index_stale_for_its_own_file(tmp_path: Path) -> None:
+    """numba stamps an index with its own file's content; after an edit of that file the
+    index is still there but numba will not load it. `geardyn warm` must then count the group
+    as not compiled (it did count it as compiled and left the compile to the next command,
+    which waited for it unannounced)."""
+    src = tmp_path / "src"
+    shutil.copytree(ROOT, src / "geardyn", ignore=shutil.ignore_patterns("__pycache__"))
+    cache = tmp_path / "cache"
+    env = {"PYTHONPATH": str(src), "NUMBA_CACHE_DIR": str(cache), "PATH": "/usr/bin:/bin"}
+
+    def cached() -> bool:
+        out = subprocess.run(
+            [sys.executable, "-c", _CACHED], env=env, capture_output=True, text=True, check=True
+        )
+        return bool(json.loads(out.stdout.strip().splitlines()[-1])["cached"])
+
+    assert not cached()
+    assert _probe(src, cache)["hits"] == 0  # compiled
+    assert cached()
+    floquet = src / "geardyn" / "solvers" / "fast" / "_floquet.py"
+    floquet.write_text(floquet.read_text() + "\n# an edit\n")
+    assert not cached()  # the index is there, stale
+    assert _probe(src, cache)["hits"] == 0  # and numba indeed compiles again
+    assert cached()

@@ -145,16 +145,23 @@ QUICK_UNITS: dict[str, tuple[str, float]] = {
     "rpm": ("angular_speed", 2.0 * math.pi / 60.0),
     "rad/s": ("angular_speed", 1.0),
     "N": ("force", 1.0),
+    "kN": ("force", 1e3),
     "N*m": ("torque", 1.0),
+    "N*m/rad": ("torque", 1.0),
     "kg": ("mass", 1.0),
     "kg/m^3": ("density", 1.0),
     "kg*m^2": ("inertia", 1.0),
     "N/m": ("stiffness", 1.0),
+    "N*s/m": ("damping", 1.0),
     "N/um": ("stiffness", 1e6),
     "N/(mm*um)": ("stiffness_per_width", 1e9),
     "N/mm^2": ("pressure", 1e6),
     "MPa": ("pressure", 1e6),
+    "GPa": ("pressure", 1e9),
+    "Pa": ("pressure", 1.0),
     "s": ("time", 1.0),
+    "ms": ("time", 1e-3),
+    "Hz": ("frequency", 1.0),
 }
 """Unit -> (dimension, SI factor) converted without pint (anything else goes to pint)."""
 _QUICK = re.compile(r"\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s+(\S+)\s*")

@@ -21,8 +21,9 @@ them on one page.
 
 from __future__ import annotations
 
-from .contact import LtcaMonteCarlo, LtcaStudy, ltca_monte_carlo, ltca_study
-from .continuation import ContinuationStudy, ParameterAxis, continuation_study, parameter_axis
+import importlib
+from typing import TYPE_CHECKING, Any
+
 from .headline import headline_lines, sweep_headline, sweep_study_json, write_sweep_tables
 from .inputs import MeshInputs, mesh_inputs
 from .levels import DEFAULT_LEVELS, LevelComparison, compare_case
@@ -47,6 +48,35 @@ from .sweeping import (
     sweep_speeds,
 )
 from .tolerance import StabilityStudy, ToleranceStudy, stability_study, tolerance_study
+
+if TYPE_CHECKING:
+    from .contact import LtcaMonteCarlo, LtcaStudy, ltca_monte_carlo, ltca_study
+    from .continuation import (
+        ContinuationStudy,
+        ParameterAxis,
+        continuation_study,
+        parameter_axis,
+    )
+
+_LAZY = {
+    **dict.fromkeys(("LtcaMonteCarlo", "LtcaStudy", "ltca_monte_carlo", "ltca_study"), "contact"),
+    **dict.fromkeys(
+        ("ContinuationStudy", "ParameterAxis", "continuation_study", "parameter_axis"),
+        "continuation",
+    ),
+}
+"""Names whose modules are imported at first use: LTCA and continuation import numba, which
+the commands that run neither (``info``, ``schema``, a sweep's set-up) should not wait for."""
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value  # imported once
+    return value
+
 
 __all__ = [
     "DEFAULT_LEVELS",

@@ -22,8 +22,9 @@ import hashlib
 import os
 from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
-__all__ = ["DEPENDS", "cache_dir", "digest", "is_fresh", "refresh"]
+__all__ = ["DEPENDS", "cache_dir", "digest", "indexed", "is_fresh", "refresh"]
 
 _ROOT = Path(os.path.abspath(__file__)).parents[2]
 """The ``geardyn`` package directory, as imported: not resolved, because numba names a cache
@@ -84,20 +85,57 @@ def digest(modules: Iterable[str], *, imported: bool = False) -> str:
     return h.hexdigest()
 
 
-def cache_dir(py_file: str | Path) -> Path | None:
-    """The directory numba caches the kernels of *py_file* in (its own choice of locator:
-    NUMBA_CACHE_DIR, the package's ``__pycache__`` when writable, the user-wide cache), or
-    None when numba would not cache them."""
+def _probe(py_file: str | Path) -> Any:
+    """numba's cache of a function "defined in" *py_file*, or None when numba would not cache
+    that file's kernels. Its path and source stamp depend on the file only, and
+    FunctionCache applies numba's locators (NUMBA_CACHE_DIR, the package's ``__pycache__``
+    when writable, the user-wide cache, any NUMBA_CACHE_LOCATOR_CLASSES)."""
     from numba.core.caching import FunctionCache
 
-    # a function "defined in" py_file: the cache path depends on the file (its directory)
-    # only, and FunctionCache applies numba's locators (and any NUMBA_CACHE_LOCATOR_CLASSES)
     space: dict[str, object] = {}
     exec(compile("def probe():\n    pass\n", str(py_file), "exec"), space)
     try:
-        return Path(FunctionCache(space["probe"]).cache_path)  # type: ignore[no-untyped-call]
-    except RuntimeError:  # no locator: numba does not cache this file's kernels
+        return FunctionCache(space["probe"])  # type: ignore[no-untyped-call]
+    except RuntimeError:  # no locator
         return None
+
+
+def cache_dir(py_file: str | Path) -> Path | None:
+    """The directory numba caches the kernels of *py_file* in, or None when numba would not
+    cache them."""
+    probe = _probe(py_file)
+    return None if probe is None else Path(probe.cache_path)
+
+
+def indexed(py_file: str | Path, pattern: str) -> bool:
+    """Is there an index of numba's cache of *py_file*, its name matching the glob *pattern*
+    (``"_linear.linear_batch-*.nbi"``), that numba would load: written by this numba for the
+    file as it is now? (numba stamps an index with its own file's content, and keeps the
+    index of a kernel whose line moved beside the new one.) Read as numba reads it; an index
+    this cannot read, or a numba whose cache object differs, counts as absent."""
+    import pickle
+
+    import numba
+
+    probe = _probe(py_file)
+    if probe is None:
+        return False
+    try:
+        stamp = probe._impl.locator.get_source_stamp()
+    except (AttributeError, OSError):
+        return False
+    for index in Path(probe.cache_path).glob(pattern):
+        try:
+            with index.open("rb") as f:
+                if pickle.load(f) != numba.__version__:
+                    continue
+                written, _ = pickle.loads(f.read())
+        except (OSError, EOFError, ValueError, TypeError, AttributeError, ImportError,
+                pickle.UnpicklingError):  # fmt: skip
+            continue
+        if written == stamp:
+            return True
+    return False
 
 
 def _check(module: str, *, imported: bool) -> tuple[Path, str, bool] | None:

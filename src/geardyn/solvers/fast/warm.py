@@ -71,20 +71,17 @@ _HERE = Path(os.path.abspath(__file__)).parent  # as imported: see _freshness._R
 
 
 def cached(group: str) -> bool:
-    """Are all entry kernels of *group* in numba's cache, written against the kernel modules
-    they call as those are now (:mod:`._freshness`)?
+    """Are all entry kernels of *group* in numba's cache, written for their own file as it is
+    now and against the kernel modules they call as those are now (:mod:`._freshness`)?
 
-    (numba can still find an index stale, e.g. for another CPU, and recompile; this is the
+    (numba can still pass over an index written for another CPU and recompile; this is the
     check used to announce the wait, not a guarantee.)"""
-    from ._freshness import cache_dir, is_fresh
+    from ._freshness import indexed, is_fresh
 
     module, kernels = GROUPS[group]
-    where = cache_dir(_HERE / f"{module}.py")
-    if where is None:
+    py = _HERE / f"{module}.py"
+    if not all(indexed(py, f"{module}.{kernel}-*.nbi") for kernel in kernels):
         return False
-    for kernel in kernels:
-        if not any(where.glob(f"{module}.{kernel}-*.nbi")):
-            return False
     return is_fresh(f"solvers.fast.{module}")
 
 
