@@ -36,11 +36,12 @@ def test_cited_section_numbers_exist_once(page: str, numbers: list[str]) -> None
 
 @pytest.mark.parametrize("page", PAGES, ids=lambda p: str(p.relative_to(ROOT)))
 def test_a_page_opens_with_its_title(page: Path) -> None:
-    # docs/sweeps.md once began with 17 lines of its start-up section, pasted above its title
+    # docs/sweeps.md once began with 18 lines of its start-up section, pasted above its title
     # by an edit; a page starts with its one level-1 heading (the generated api.md too).
     text = page.read_text(encoding="utf-8")
     assert text.startswith("# "), f"{page.name} does not start with its '# ' title"
-    assert len(re.findall(r"^# ", text, flags=re.M)) - _fenced_h1(text) == 1
+    n = len(re.findall(r"^# ", text, flags=re.M)) - _fenced_h1(text)
+    assert n == 1, f"{page.name}: {n} level-1 headings outside code blocks"
 
 
 def _fenced_h1(text: str) -> int:

@@ -511,9 +511,12 @@ def test_import_geardyn_loads_no_heavy_module() -> None:
 
 @pytest.mark.parametrize("argv", [["info", "default"], ["schema"], ["--version"]])
 def test_light_commands_load_no_heavy_module(argv: list[str]) -> None:
-    # Issue 10 item 4, "a CLI command that computes little starts in about a second": info
-    # took 1.5 s (numba, through the LTCA modules geardyn.study imported eagerly) and schema
-    # 2.1 s (pint's registry, for three display units the quick table lacked); 0.9 s each now.
+    # Issue 10 item 4, "a CLI command that computes little starts in about a second". Before,
+    # `info default` imported numba (through the LTCA study, which geardyn.study imported
+    # eagerly) and `schema` pint's registry (three display units missing from the quick
+    # table): 1.5 s and 2.1 s, against 0.63 s and 0.83 s after (benchmarks/bench_engine.py's
+    # start-up case, 12-24, medians of 5 on this project's 2-core machine). Timings vary with
+    # the machine; what this test holds fixed is their cause, the heavy imports.
     code = (
         "import sys, io, contextlib\n"
         "from geardyn.cli import main\n"

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import ast
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -150,11 +151,13 @@ print(json.dumps({"cached": warm.cached("floquet")}))
 """
 
 
+@pytest.mark.slow
 def test_cached_sees_an_index_stale_for_its_own_file(tmp_path: Path) -> None:
     """numba stamps an index with its own file's content; after an edit of that file the
     index is still there but numba will not load it. `geardyn warm` must then count the group
     as not compiled (it did count it as compiled and left the compile to the next command,
-    which waited for it unannounced)."""
+    which waited for it unannounced). Nor does an index of another Python version count
+    (numba reads only its own Python's: two environments can share one checkout's cache)."""
     src = tmp_path / "src"
     shutil.copytree(ROOT, src / "geardyn", ignore=shutil.ignore_patterns("__pycache__"))
     cache = tmp_path / "cache"
@@ -168,6 +171,12 @@ def test_cached_sees_an_index_stale_for_its_own_file(tmp_path: Path) -> None:
 
     assert not cached()
     assert _probe(src, cache)["hits"] == 0  # compiled
+    assert cached()
+    (index,) = cache.rglob("_floquet.piecewise_monodromy-*.nbi")
+    other = index.with_name(re.sub(r"\.py\d+", ".py29", index.name))
+    index.rename(other)
+    assert not cached()  # only another Python's index
+    other.rename(index)
     assert cached()
     floquet = src / "geardyn" / "solvers" / "fast" / "_floquet.py"
     floquet.write_text(floquet.read_text() + "\n# an edit\n")

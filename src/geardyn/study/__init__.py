@@ -24,6 +24,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
+from .continuation import ContinuationStudy, ParameterAxis, continuation_study, parameter_axis
 from .headline import headline_lines, sweep_headline, sweep_study_json, write_sweep_tables
 from .inputs import MeshInputs, mesh_inputs
 from .levels import DEFAULT_LEVELS, LevelComparison, compare_case
@@ -51,31 +52,26 @@ from .tolerance import StabilityStudy, ToleranceStudy, stability_study, toleranc
 
 if TYPE_CHECKING:
     from .contact import LtcaMonteCarlo, LtcaStudy, ltca_monte_carlo, ltca_study
-    from .continuation import (
-        ContinuationStudy,
-        ParameterAxis,
-        continuation_study,
-        parameter_axis,
-    )
 
-_LAZY = {
-    **dict.fromkeys(("LtcaMonteCarlo", "LtcaStudy", "ltca_monte_carlo", "ltca_study"), "contact"),
-    **dict.fromkeys(
-        ("ContinuationStudy", "ParameterAxis", "continuation_study", "parameter_axis"),
-        "continuation",
-    ),
-}
-"""Names whose modules are imported at first use: LTCA and continuation import numba, which
-the commands that run neither (``info``, ``schema``, a sweep's set-up) should not wait for."""
+_LAZY = dict.fromkeys(("LtcaMonteCarlo", "LtcaStudy", "ltca_monte_carlo", "ltca_study"), "contact")
+"""Names whose module is imported at first use: the LTCA study imports numba (through
+:mod:`geardyn.contact`), which the commands that run no LTCA (``info`` of a pair case,
+``schema``, a sweep's set-up) should not wait for."""
 
+if not TYPE_CHECKING:  # to mypy, the names above are plain imports: a misspelling is an error
 
-def __getattr__(name: str) -> Any:
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f".{module}", __name__), name)
-    globals()[name] = value  # imported once
-    return value
+    def __getattr__(name: str) -> Any:
+        """The lazy names of :data:`_LAZY`, imported at first use (PEP 562)."""
+        module = _LAZY.get(name)
+        if module is None:
+            raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+        value = getattr(importlib.import_module(f".{module}", __name__), name)
+        globals()[name] = value  # imported once
+        return value
+
+    def __dir__() -> list[str]:
+        """The module's names, the lazy ones included."""
+        return sorted({*globals(), *_LAZY})
 
 
 __all__ = [

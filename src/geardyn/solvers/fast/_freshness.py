@@ -107,33 +107,30 @@ def cache_dir(py_file: str | Path) -> Path | None:
     return None if probe is None else Path(probe.cache_path)
 
 
-def indexed(py_file: str | Path, pattern: str) -> bool:
-    """Is there an index of numba's cache of *py_file*, its name matching the glob *pattern*
-    (``"_linear.linear_batch-*.nbi"``), that numba would load: written by this numba for the
-    file as it is now? (numba stamps an index with its own file's content, and keeps the
-    index of a kernel whose line moved beside the new one.) Read as numba reads it; an index
-    this cannot read, or a numba whose cache object differs, counts as absent."""
-    import pickle
-
-    import numba
+def indexed(py_file: str | Path, kernel: str) -> bool:
+    """Is there an index of numba's cache of *py_file* for its function *kernel* (a qualified
+    name, ``"linear_batch"``) that numba would load: one written by this numba and Python for
+    the file as it is now, with entries? (numba stamps an index with its own file's content,
+    and keeps the index of a kernel whose line moved beside the new one.) Each candidate is
+    read by numba's own index reader; one it cannot read counts as absent."""
+    from numba.core.caching import IndexDataCacheFile
 
     probe = _probe(py_file)
     if probe is None:
         return False
     try:
         stamp = probe._impl.locator.get_source_stamp()
-    except (AttributeError, OSError):
+        python = probe._impl.filename_base.rsplit(".", 1)[1]  # "py311": numba's own suffix
+    except (AttributeError, OSError, IndexError):
         return False
-    for index in Path(probe.cache_path).glob(pattern):
+    where = Path(probe.cache_path)
+    for index in where.glob(f"{Path(py_file).stem}.{kernel}-*.{python}.nbi"):
         try:
-            with index.open("rb") as f:
-                if pickle.load(f) != numba.__version__:
-                    continue
-                written, _ = pickle.loads(f.read())
-        except (OSError, EOFError, ValueError, TypeError, AttributeError, ImportError,
-                pickle.UnpicklingError):  # fmt: skip
+            reader = IndexDataCacheFile(str(where), index.name[:-4], stamp)  # type: ignore[no-untyped-call]
+            entries = reader._load_index()  # type: ignore[no-untyped-call]
+        except Exception:  # best effort: any index it cannot read counts as absent
             continue
-        if written == stamp:
+        if entries:
             return True
     return False
 

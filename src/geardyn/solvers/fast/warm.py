@@ -80,7 +80,7 @@ def cached(group: str) -> bool:
 
     module, kernels = GROUPS[group]
     py = _HERE / f"{module}.py"
-    if not all(indexed(py, f"{module}.{kernel}-*.nbi") for kernel in kernels):
+    if not all(indexed(py, kernel) for kernel in kernels):
         return False
     return is_fresh(f"solvers.fast.{module}")
 
