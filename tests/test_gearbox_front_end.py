@@ -94,6 +94,16 @@ def test_bad_gearbox_cases(edit: tuple[str, str], message: str) -> None:
         build_gearbox(loads_case(text))
 
 
+def test_a_shaft_stiffness_needs_its_per_radian() -> None:
+    # pint takes the radian as dimensionless: "2e4 N*m" (the "/rad" forgotten) passed as a
+    # torsional stiffness of 2e4 N·m/rad. It is refused now, naming the key.
+    text = (EXAMPLES / "two-stage.toml").read_text(encoding="utf-8")
+    bad = text.replace('stiffness = "2e4 N*m/rad"', 'stiffness = "2e4 N*m"', 1)
+    assert bad != text
+    with pytest.raises(ConfigError, match=r"shafts\[0\]\.stiffness.*no per-angle unit"):
+        loads_case(bad)
+
+
 def test_planetary_case_errors() -> None:
     text = (EXAMPLES / "planetary.toml").read_text(encoding="utf-8")
     with pytest.raises(ConfigError, match="cannot assemble"):

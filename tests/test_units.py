@@ -24,6 +24,9 @@ from geardyn.units import parse_quantity, rad_per_s_to_rpm, rpm_to_rad_per_s
         # 1 N/(mm·µm) = 1e9 N/m² (docs/theory.md § 7.4)
         ("18 N/(mm*um)", "stiffness_per_width", 18e9),
         ("70 N*m", "torque", 70.0),
+        ("3e4 N*m/rad", "torsional_stiffness", 3e4),
+        # 1 N·m/deg = 180/π N·m/rad (the definition of the degree)
+        ("1 N*m/deg", "torsional_stiffness", 180.0 / math.pi),
         ("50 Hz", "frequency", 50.0),
     ],
 )
@@ -40,6 +43,11 @@ def test_conversions(text: str, dimension: str, expected: float) -> None:
         ("three mm", "length", "does not start with a number"),
         ("mm", "length", "does not start with a number"),  # pint: 1 mm
         ("nan mm", "length", "finite"),
+        # pint takes the radian as dimensionless: without these two guards a forgotten
+        # "/rad" in a shaft stiffness, or a stray one in a torque, passed unnoticed
+        ("3e4 N*m", "torsional_stiffness", "no per-angle unit"),
+        ("70 N*m/rad", "torque", "a torque is expected"),
+        ("70 N*m / deg", "torque", "a torque is expected"),
     ],
 )
 def test_refused(text: str, dimension: str, fragment: str) -> None:

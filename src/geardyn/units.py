@@ -126,6 +126,7 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
     "density": ("kg/m**3", "kg/m**3"),
     "force": ("N", "N"),
     "torque": ("N*m", "N*m"),
+    "torsional_stiffness": ("N*m", "N*m/rad"),  # pint takes the radian as dimensionless
     "power": ("W", "W"),
     "stiffness": ("N/m", "N/m"),
     "stiffness_per_width": ("N/m**2", "N/m**2"),
@@ -147,7 +148,7 @@ QUICK_UNITS: dict[str, tuple[str, float]] = {
     "N": ("force", 1.0),
     "kN": ("force", 1e3),
     "N*m": ("torque", 1.0),
-    "N*m/rad": ("torque", 1.0),
+    "N*m/rad": ("torsional_stiffness", 1.0),
     "kg": ("mass", 1.0),
     "kg/m^3": ("density", 1.0),
     "kg*m^2": ("inertia", 1.0),
@@ -247,6 +248,7 @@ def parse_quantity(value: str | float | int, dimension: str, *, name: str = "val
     quick = _quick(text, dimension)
     if quick is not None:
         return _finite(name, value, quick)
+    _per_angle(name, value, text, dimension)
     import pint
 
     ureg = _registry()
@@ -282,6 +284,26 @@ def parse_quantity(value: str | float | int, dimension: str, *, name: str = "val
             f"{_article(dimension)} {dimension.replace('_', ' ')} is expected (e.g. in {si_unit})"
         )
     return _finite(name, value, float(q.to(target).magnitude))
+
+
+_PER_ANGLE = re.compile(r"/\s*\(?\s*(rad|radian|deg|degree)s?\b")
+"""A per-angle unit in a quantity string (``N*m/rad``, ``N·m / deg``)."""
+
+
+def _per_angle(name: str, value: object, text: str, dimension: str) -> None:
+    """pint takes the radian as dimensionless, so a torque and a torsional stiffness share
+    one dimensionality: tell them apart by the unit, or a forgotten "/rad" would pass."""
+    per_angle = _PER_ANGLE.search(text) is not None
+    if dimension == "torque" and per_angle:
+        raise UnitError(
+            f"{name} = {value!r} is per angle (a torsional stiffness) but a torque is expected; "
+            "write it in N*m, e.g. '70 N*m'"
+        )
+    if dimension == "torsional_stiffness" and not per_angle:
+        raise UnitError(
+            f"{name} = {value!r} has no per-angle unit, so it reads as a torque, but a "
+            "torsional stiffness is expected; write it per radian, e.g. '3e4 N*m/rad'"
+        )
 
 
 def _article(word: str) -> str:

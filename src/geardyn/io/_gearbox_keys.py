@@ -6,7 +6,12 @@ from __future__ import annotations
 from typing import Any
 
 _K: dict[str, Any] = {"kind": "quantity", "dimension": "stiffness", "unit": "N/um", "minimum": 0.0}
-_KT: dict[str, Any] = {"kind": "quantity", "dimension": "torque", "unit": "N*m/rad", "minimum": 0.0}
+_KT: dict[str, Any] = {
+    "kind": "quantity",
+    "dimension": "torsional_stiffness",
+    "unit": "N*m/rad",
+    "minimum": 0.0,
+}
 _INERTIA: dict[str, Any] = {
     "kind": "quantity",
     "dimension": "inertia",
