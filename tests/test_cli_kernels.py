@@ -21,24 +21,9 @@ def test_the_default_case_needs_the_linear_and_backlash_kernels() -> None:
     assert kernels_for(_load("default")) == ["linear", "backlash"]
 
 
-@pytest.mark.parametrize(("n", "threaded"), [(PARALLEL_POINTS - 1, False), (PARALLEL_POINTS, True)])
-def test_a_long_sweep_also_needs_the_threaded_kernel(
-    n: int, threaded: bool, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """From PARALLEL_POINTS speeds on the linear kernel runs on numba's threads
-    (engine.run_linear), so that group must be compiled (and announced) too."""
+@pytest.mark.parametrize("n", [PARALLEL_POINTS - 1, PARALLEL_POINTS])
+def test_a_long_sweep_needs_no_kernel_of_its_own(n: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    """From PARALLEL_POINTS speeds the linear kernel runs on several threads
+    (engine.run_linear), the same kernel: nothing more to compile or announce."""
     monkeypatch.setenv("NUMBA_NUM_THREADS", "2")
-    assert ("threads" in kernels_for(_with_points(_load("default"), n))) is threaded
-    monkeypatch.setenv("NUMBA_NUM_THREADS", "1")
-    assert "threads" not in kernels_for(_with_points(_load("default"), n))
-
-
-def test_a_chunked_sweep_does_not_need_the_threaded_kernel(monkeypatch: pytest.MonkeyPatch) -> None:
-    """With a checkpoint or chunk_size the linear kernel runs per chunk (64 points): below
-    PARALLEL_POINTS, so the threads group is not compiled for nothing."""
-    monkeypatch.setenv("NUMBA_NUM_THREADS", "2")
-    built = _with_points(_load("default"), PARALLEL_POINTS)
-    for change in ({"chunk_size": 64}, {"checkpoint": "ck"}):
-        sweep = dataclasses.replace(built.case.sweep, **change)
-        chunked = dataclasses.replace(built, case=dataclasses.replace(built.case, sweep=sweep))
-        assert "threads" not in kernels_for(chunked)
+    assert kernels_for(_with_points(_load("default"), n)) == ["linear", "backlash"]

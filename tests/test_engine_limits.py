@@ -152,16 +152,19 @@ def test_sweep_is_one_kernel_call_with_status_codes(monkeypatch: pytest.MonkeyPa
 
 
 def test_threaded_kernel_equals_the_serial_one(monkeypatch: pytest.MonkeyPatch) -> None:
-    # Large batches run on numba's threads: the same numbers, bit for bit.
+    # Large batches run as blocks of the same compiled kernel on several threads: the same
+    # numbers, bit for bit; also with fewer points than blocks, and with blocks of unequal size.
     from geardyn.solvers.fast import engine
     from geardyn.solvers.fast.prepare import prepare
 
     a = prepare(KuboMesh(**COMMON))
-    rates = np.linspace(0.2, 2.0, 64) * WN
-    serial = engine.linear_batch(a, rates)
-    monkeypatch.setattr(engine, "PARALLEL_POINTS", 1)
-    monkeypatch.setattr(engine, "threads", lambda: 2)
-    assert np.array_equal(engine.linear_batch(a, rates), serial, equal_nan=True)
+    for n in (64, 5, 67):
+        rates = np.linspace(0.2, 2.0, n) * WN
+        serial = engine.linear_batch(a, rates)
+        with monkeypatch.context() as mp:
+            mp.setattr(engine, "PARALLEL_POINTS", 1)
+            mp.setattr(engine, "threads", lambda: 2)
+            assert np.array_equal(engine.linear_batch(a, rates), serial, equal_nan=True)
 
 
 # ------------------------------------------------------------------- smooth stiffness ---

@@ -258,7 +258,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="compile the fast engine's numba kernels ahead of use (cached afterwards)",
         description="Compile the kernel groups of the fast engine (default: all) that are not "
         "in numba's cache yet, in parallel processes: linear, history, backlash, smooth, "
-        "floquet, threads. Commands compile what they need on first use anyway.",
+        "floquet. Commands compile what they need on first use anyway.",
     )
     p.add_argument("groups", nargs="*", metavar="GROUP", help=f"groups: {', '.join(GROUPS)}")
     p.add_argument("--force", action="store_true", help="recompile even if cached")

@@ -39,7 +39,7 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
         t0 = time.perf_counter()
         n = built.case.monte_carlo.samples if args.samples is None else args.samples
         _say(f"monte carlo: {n} samples × {built.case.speed.points} speeds")
-        prepare_kernels(["linear", "threads"])
+        prepare_kernels(["linear"])
         ts = tolerance_study(built, samples=args.samples, seed=args.seed)
         cols = ["speed_rpm"]
         data = [ts.speeds * RPM]

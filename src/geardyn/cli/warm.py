@@ -43,11 +43,9 @@ def kernels_for(built: Any, *, report: bool = False) -> list[str]:
     """The kernel groups a sweep (and with *report* the report: also the time history and the
     Floquet multipliers) of *built* needs. A linear level whose sweep may resolve contact loss
     (``sweep.contact_loss = "resolve"``) also gets the backlash kernels, so that they compile
-    beside the others instead of after them; a sweep long enough to run the linear kernel on
-    numba's threads (:data:`~geardyn.solvers.fast.engine.PARALLEL_POINTS` speeds) gets those."""
+    beside the others instead of after them."""
     from ..models import BacklashMesh, LoadDependentMesh
     from ..solvers import SOLVERS
-    from ..solvers.fast.engine import PARALLEL_POINTS, threads
     from ..solvers.fast.warm import groups_for
 
     model = built.one_dof
@@ -59,11 +57,6 @@ def kernels_for(built: Any, *, report: bool = False) -> list[str]:
     linear = not isinstance(model, BacklashMesh | LoadDependentMesh)
     if linear and built.case.sweep.contact_loss == "resolve" and "linear" in groups:
         groups.append("backlash")
-    cfg = built.case.sweep
-    one_batch = cfg.checkpoint is None and cfg.executor == "serial" and cfg.chunk_size is None
-    long = one_batch and built.case.speed.points >= PARALLEL_POINTS
-    if "linear" in groups and long and threads() > 1:  # one kernel call, on numba's threads
-        groups.append("threads")
     return groups
 
 

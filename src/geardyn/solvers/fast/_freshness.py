@@ -40,7 +40,6 @@ DEPENDS: dict[str, tuple[str, ...]] = {
     "solvers.fast._history": ("solvers.fast._kernels",),
     "solvers.fast._floquet": ("solvers.fast._kernels",),
     "solvers.fast._hill": ("solvers.fast._kernels",),
-    "solvers.fast._parallel": ("solvers.fast._linear",),
     "solvers.fast._backlash": ("solvers.fast._phasor", "solvers.fast._kernels"),
     "solvers.fast._bsweep": ("solvers.fast._backlash",),
     "continuation._kernel": ("solvers.fast._backlash", "solvers.fast._kernels"),

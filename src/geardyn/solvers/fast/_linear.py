@@ -685,9 +685,7 @@ def _point(
     out[2] = out[3] - out[4]
 
 
-# a dispatcher of its own (cached): the threaded kernel (._parallel) links this compiled code
-# instead of compiling the whole point kernel again
-@nb.njit(cache=True, error_model="numpy")
+@register_jitable(error_model="numpy")
 def run_points(
     lo: int,
     hi: int,
@@ -707,8 +705,7 @@ def run_points(
     sets: np.ndarray,
     out: np.ndarray,
 ) -> None:
-    """Points lo..hi−1 of :func:`linear_batch`, with one set of work arrays (the serial
-    kernel runs all points through it, :mod:`._parallel` one block per thread)."""
+    """Points lo..hi−1 of :func:`linear_batch`, with one set of work arrays."""
     nseg = dpsi.size
     nh = nu.size
     H = np.empty((nseg, nh), np.complex128)
@@ -734,7 +731,8 @@ def run_points(
         )  # fmt: skip
 
 
-# nogil: the CLI imports the plotting stack on another thread meanwhile (cli/_preload.py)
+# nogil: the CLI imports the plotting stack on another thread meanwhile (cli/_preload.py),
+# and a large batch runs as blocks on Python threads (engine.run_linear)
 @nb.njit(_SIG, cache=True, nogil=True, error_model="numpy")
 def linear_batch(
     M: np.ndarray,

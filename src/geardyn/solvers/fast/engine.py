@@ -156,14 +156,33 @@ def run_linear(
     if memo and key in memo:
         return memo[key].copy()
     if r.size >= PARALLEL_POINTS and threads() > 1:
-        from ._parallel import linear_batch_parallel
-
-        linear_batch_parallel(*args, 4 * threads())
+        _on_threads(args, threads())
     else:
         _linear.linear_batch(*args)
     if memo is not None and len(memo) < _REUSE_CALLS:
         memo[key] = out.copy()
     return out
+
+
+def _on_threads(args: tuple[Any, ...], workers: int) -> None:
+    """The linear kernel on blocks of points (4 per thread, for balance: low speeds cost
+    more) run by *workers* Python threads: the kernel releases the GIL, so the blocks run
+    in parallel. Each point is computed by the same compiled code as in one call, so the
+    numbers are the same bit for bit; and no second kernel is compiled for it."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from . import _linear
+
+    shared, (rates, sets, out) = args[:12], args[12:]
+    blocks = min(rates.size, 4 * workers)
+    edges = [b * rates.size // blocks for b in range(blocks + 1)]
+
+    def block(b: int) -> None:
+        lo, hi = edges[b], edges[b + 1]
+        _linear.linear_batch(*(*shared, rates[lo:hi], sets[lo:hi], out[lo:hi]))
+
+    with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="geardyn-linear") as ex:
+        list(ex.map(block, range(blocks)))  # list(): a block's exception is raised here
 
 
 _REUSE: ContextVar[dict[bytes, FloatArray] | None] = ContextVar("linear_reuse", default=None)
@@ -215,12 +234,13 @@ def _key(arrays: tuple[NDArray[Any], ...]) -> bytes:
 
 
 PARALLEL_POINTS = 20000
-"""Batches at least this large run on numba's threads (smaller ones: thread start-up and a
+"""Batches at least this large run on several threads (smaller ones: thread start-up and a
 loaded machine cost more than they gain; measured in ``benchmarks/bench_engine.py``)."""
 
 
 def threads() -> int:
-    """numba's thread count (NUMBA_NUM_THREADS), without importing numba for it."""
+    """Threads for a large batch: NUMBA_NUM_THREADS (numba's own setting, honoured here too),
+    else the CPU count."""
     import os
 
     env = os.environ.get("NUMBA_NUM_THREADS")

@@ -12,14 +12,17 @@ history     time history of a steady state (:mod:`._history`)       ``solve(...,
 backlash    event-driven backlash propagation (:mod:`._bsweep`)     backlash sweeps, continuation
 smooth      Gauss collocation (:mod:`._hill`)                        smooth stiffness, charts
 floquet     piecewise-constant monodromy (:mod:`._floquet`)          stability charts, Floquet
-threads     the linear kernel on numba's threads (:mod:`._parallel`) large batches
 ==========  =====================================================  ===============================
+
+A large linear batch (Monte Carlo, a long sweep) runs the ``linear`` kernel itself on Python
+threads, block by block (it releases the GIL): no kernel of its own to compile. (A numba
+``parallel=True`` kernel did this until 12-24: as fast, the same numbers, but 20–40 s more
+to compile, on the critical path of ``geardyn warm``.)
 
 The inner functions of the linear and backlash kernels are ``register_jitable``: compiled
 into their entry kernel, not each into a library of its own, which numba would optimise and
 emit again with its whole call tree (those groups compile 25–30 % faster, with bit-identical
-results). ``_linear.run_points`` keeps a cached dispatcher of its own, which the threads group
-links.
+results).
 
 :func:`warm` compiles the groups that are not cached yet, each in its own process and as
 many at a time as there are CPUs, so the first run waits for the slowest group, not for the
@@ -28,7 +31,7 @@ sum.
 Examples
 --------
 >>> sorted(GROUPS)
-['backlash', 'floquet', 'history', 'linear', 'smooth', 'threads']
+['backlash', 'floquet', 'history', 'linear', 'smooth']
 """
 
 from __future__ import annotations
@@ -51,21 +54,18 @@ GROUPS: dict[str, tuple[str, tuple[str, ...]]] = {
     "backlash": ("_bsweep", ("backlash_sweep",)),
     "smooth": ("_hill", ("hill_batch", "hill_monodromy", "trig_extremum")),
     "floquet": ("_floquet", ("piecewise_monodromy",)),
-    "threads": ("_parallel", ("linear_batch_parallel",)),
 }
 """group -> (module of geardyn.solvers.fast, its entry kernels)."""
 
 _COMPILE_SECONDS = {
     "backlash": 42.7,
     "linear": 22.2,
-    "threads": 20.6,
     "smooth": 11.7,
     "history": 3.8,
     "floquet": 2.4,
 }
-"""Compile time of each group [s, one core of this project's machine on 2026-12-24; threads
-with linear cached] — only to order the work: the longest first, and threads after linear,
-whose compiled point kernel it links (started beside linear it would compile that too)."""
+"""Compile time of each group [s, one core of this project's machine on 2026-12-24] — only to
+order the work: the longest first."""
 
 _HERE = Path(os.path.abspath(__file__)).parent  # as imported: see _freshness._ROOT
 
