@@ -21,9 +21,18 @@ def test_the_default_case_needs_the_linear_and_backlash_kernels() -> None:
     assert kernels_for(_load("default")) == ["linear", "backlash"]
 
 
-@pytest.mark.parametrize("n", [PARALLEL_POINTS - 1, PARALLEL_POINTS])
-def test_a_long_sweep_needs_no_kernel_of_its_own(n: int, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_long_sweep_needs_no_kernel_of_its_own(monkeypatch: pytest.MonkeyPatch) -> None:
     """From PARALLEL_POINTS speeds the linear kernel runs on several threads
-    (engine.run_linear), the same kernel: nothing more to compile or announce."""
+    (engine.run_linear), the same kernel: nothing more to compile or announce (there was a
+    threads group until 12-24)."""
     monkeypatch.setenv("NUMBA_NUM_THREADS", "2")
-    assert kernels_for(_with_points(_load("default"), n)) == ["linear", "backlash"]
+    long = _with_points(_load("default"), PARALLEL_POINTS)
+    assert kernels_for(long) == ["linear", "backlash"]
+
+
+def test_warm_threads_is_a_note_not_an_error(capsys: pytest.CaptureFixture[str]) -> None:
+    # Scripts that name the removed group keep working, and are told why nothing happens.
+    from geardyn.cli import main
+
+    assert main(["warm", "threads"]) == 0
+    assert "no longer a kernel group" in capsys.readouterr().out

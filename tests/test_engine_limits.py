@@ -154,17 +154,26 @@ def test_sweep_is_one_kernel_call_with_status_codes(monkeypatch: pytest.MonkeyPa
 def test_threaded_kernel_equals_the_serial_one(monkeypatch: pytest.MonkeyPatch) -> None:
     # Large batches run as blocks of the same compiled kernel on several threads: the same
     # numbers, bit for bit; also with fewer points than blocks, and with blocks of unequal size.
-    from geardyn.solvers.fast import engine
+    from geardyn.solvers.fast import _linear, engine
     from geardyn.solvers.fast.prepare import prepare
 
     a = prepare(KuboMesh(**COMMON))
+    kernel = _linear.linear_batch
     for n in (64, 5, 67):
         rates = np.linspace(0.2, 2.0, n) * WN
         serial = engine.linear_batch(a, rates)
+        calls: list[int] = []
+
+        def spy(*args: object, calls: list[int] = calls) -> None:
+            calls.append(np.size(args[12]))  # the block's rates
+            kernel(*args)
+
         with monkeypatch.context() as mp:
             mp.setattr(engine, "PARALLEL_POINTS", 1)
             mp.setattr(engine, "threads", lambda: 2)
+            mp.setattr(_linear, "linear_batch", spy)
             assert np.array_equal(engine.linear_batch(a, rates), serial, equal_nan=True)
+        assert len(calls) == min(n, 8) and sum(calls) == n  # 4 blocks per thread, all points
 
 
 # ------------------------------------------------------------------- smooth stiffness ---

@@ -100,8 +100,13 @@ def test_a_shaft_stiffness_needs_its_per_radian() -> None:
     text = (EXAMPLES / "two-stage.toml").read_text(encoding="utf-8")
     bad = text.replace('stiffness = "2e4 N*m/rad"', 'stiffness = "2e4 N*m"', 1)
     assert bad != text
-    with pytest.raises(ConfigError, match=r"shafts\[0\]\.stiffness.*no per-angle unit"):
+    with pytest.raises(ConfigError, match=r"shafts\[0\]\.stiffness.*not per angle") as err:
         loads_case(bad)
+    assert str(err.value).count("e.g.") == 1  # the fix once, not the example twice
+    torque = text.replace('torque = "60 N*m"', 'torque = "60 N*m/rad"', 1)
+    assert torque != text
+    with pytest.raises(ConfigError, match=r"load\.torque.*an angle in its unit"):
+        loads_case(torque)
 
 
 def test_planetary_case_errors() -> None:

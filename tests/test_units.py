@@ -27,6 +27,11 @@ from geardyn.units import parse_quantity, rad_per_s_to_rpm, rpm_to_rad_per_s
         ("3e4 N*m/rad", "torsional_stiffness", 3e4),
         # 1 N·m/deg = 180/π N·m/rad (the definition of the degree)
         ("1 N*m/deg", "torsional_stiffness", 180.0 / math.pi),
+        # 1 rev = 2π rad, 1 mrad = 1e-3 rad (definitions)
+        ("1 N*m/rev", "torsional_stiffness", 1.0 / (2.0 * math.pi)),
+        ("1 N*m/mrad", "torsional_stiffness", 1e3),
+        ("3e4 N*m*rad**-1", "torsional_stiffness", 3e4),
+        ("70 J", "torque", 70.0),
         ("50 Hz", "frequency", 50.0),
     ],
 )
@@ -45,9 +50,16 @@ def test_conversions(text: str, dimension: str, expected: float) -> None:
         ("nan mm", "length", "finite"),
         # pint takes the radian as dimensionless: without these two guards a forgotten
         # "/rad" in a shaft stiffness, or a stray one in a torque, passed unnoticed
-        ("3e4 N*m", "torsional_stiffness", "no per-angle unit"),
-        ("70 N*m/rad", "torque", "a torque is expected"),
-        ("70 N*m / deg", "torque", "a torque is expected"),
+        ("3e4 N*m", "torsional_stiffness", "not per angle"),
+        ("3e4 J", "torsional_stiffness", "not per angle"),
+        ("70 N*m/rad", "torque", "an angle in its unit"),
+        ("70 N*m / deg", "torque", "an angle in its unit"),
+        ("70 N*m/rev", "torque", "an angle in its unit"),
+        ("70 N*m/mrad", "torque", "an angle in its unit"),
+        ("70 N*m*rad", "torque", "an angle in its unit"),
+        # other mistakes keep their own message (the angle test comes after the dimension's)
+        ("2e4 N/m", "torsional_stiffness", "a torsional stiffness is expected"),
+        ("70 N/rad", "torque", "a torque is expected"),
     ],
 )
 def test_refused(text: str, dimension: str, fragment: str) -> None:

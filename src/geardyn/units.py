@@ -248,7 +248,6 @@ def parse_quantity(value: str | float | int, dimension: str, *, name: str = "val
     quick = _quick(text, dimension)
     if quick is not None:
         return _finite(name, value, quick)
-    _per_angle(name, value, text, dimension)
     import pint
 
     ureg = _registry()
@@ -283,26 +282,25 @@ def parse_quantity(value: str | float | int, dimension: str, *, name: str = "val
             f"{name} = {value!r} has dimension {q.dimensionality} but "
             f"{_article(dimension)} {dimension.replace('_', ' ')} is expected (e.g. in {si_unit})"
         )
+    if dimension in ("torque", "torsional_stiffness"):
+        _per_angle(name, value, dict(q.to_root_units().unit_items()).get("radian", 0), dimension)
     return _finite(name, value, float(q.to(target).magnitude))
 
 
-_PER_ANGLE = re.compile(r"/\s*\(?\s*(rad|radian|deg|degree)s?\b")
-"""A per-angle unit in a quantity string (``N*m/rad``, ``N·m / deg``)."""
-
-
-def _per_angle(name: str, value: object, text: str, dimension: str) -> None:
+def _per_angle(name: str, value: object, radians: float, dimension: str) -> None:
     """pint takes the radian as dimensionless, so a torque and a torsional stiffness share
-    one dimensionality: tell them apart by the unit, or a forgotten "/rad" would pass."""
-    per_angle = _PER_ANGLE.search(text) is not None
-    if dimension == "torque" and per_angle:
+    one dimensionality: tell them apart by the power of the angle in the unit (*radians*, in
+    pint's root units: −1 for N·m/rad, N·m/deg, N·m/rev, N·m·rad⁻¹; 0 for N·m and J), or a
+    forgotten "/rad" would pass."""
+    if dimension == "torque" and radians != 0:
         raise UnitError(
-            f"{name} = {value!r} is per angle (a torsional stiffness) but a torque is expected; "
-            "write it in N*m, e.g. '70 N*m'"
+            f"{name} = {value!r} has an angle in its unit (a torsional stiffness is per angle) "
+            "but a torque is expected; write it in N*m, e.g. '70 N*m'"
         )
-    if dimension == "torsional_stiffness" and not per_angle:
+    if dimension == "torsional_stiffness" and radians != -1:
         raise UnitError(
-            f"{name} = {value!r} has no per-angle unit, so it reads as a torque, but a "
-            "torsional stiffness is expected; write it per radian, e.g. '3e4 N*m/rad'"
+            f"{name} = {value!r} is not per angle (N*m alone is a torque) but a torsional "
+            "stiffness is expected; write it per radian, e.g. '3e4 N*m/rad'"
         )
 
 

@@ -66,6 +66,14 @@ def cmd_warm(args: argparse.Namespace) -> int:
     from .commands import _say
 
     names = list(dict.fromkeys(args.groups)) or list(GROUPS)
+    if "threads" in names and "threads" not in GROUPS:
+        _say(
+            "note: 'threads' is no longer a kernel group (large batches run the linear "
+            "kernel on several threads): nothing to compile for it"
+        )
+        names = [g for g in names if g != "threads"]
+        if not names:
+            return 0
     unknown = [g for g in names if g not in GROUPS]
     if unknown:
         raise InputError(

@@ -258,7 +258,7 @@ def _quantity(path: str, s: Spec, raw: object) -> float:
             value = parse_quantity(raw, s.dimension, name=path)
         except GearDynError as exc:
             text = re.sub(r" \(e\.g\. in [^)]*\)$", "", str(exc))
-            text = re.sub(r", e\.g\. '3 mm'$", "", text)
+            text = re.sub(r", e\.g\. '[^']*'$", "", text)
             fix = f" (e.g. {s.example})" if s.example else ""
             raise ConfigError(f"{text}{fix}".replace("\n", " ")) from None
         except Exception as exc:  # pint's expression parser raises many kinds of errors

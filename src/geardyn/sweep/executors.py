@@ -16,7 +16,7 @@ sweep opens its executor once (:func:`session`) and runs all its chunks on it �
 sequential chunks of a continuation chain.
 
 When they pay off (``make bench``, ``benchmarks/bench_engine.py``): the fast linear engine
-solves ~10⁵–10⁶ points per second on one core and runs large batches on numba's threads, so a
+solves ~10⁵–10⁶ points per second on one core and runs large batches on all cores, so a
 pool of processes — whose start-up alone (spawn, import, loading the compiled kernels) costs
 seconds — is slower than serial for it; processes and Dask pay off for the numerical solver
 (tens of milliseconds per point and more) and for large independent studies. A continuation

@@ -1,8 +1,8 @@
 """Tolerance Monte Carlo: the spread of the DTE over speed for manufacturing variation.
 
 Each sample draws the uncertain parameters from their distributions and solves the steady state
-at every speed with the fast linear engine (all samples × speeds in one kernel call, threaded
-for large batches).
+at every speed with the fast linear engine (all samples × speeds in one batch of the compiled
+kernel, run in blocks on several threads).
 Supported parameters (all optional):
 
 ==================  =====================================================================

@@ -2,7 +2,7 @@
 
 * linear levels with a piecewise-constant stiffness (rectangular, tables of kind "previous"):
   the exact period map, its fixed point and the metrics in closed form (:mod:`._linear`),
-  all points in one compiled call (threaded for large batches);
+  all points in one compiled call (large batches: in blocks on several threads);
 * linear levels with a smooth stiffness: the period map by Gauss collocation of high order
   (:mod:`._hill`), its fixed point and the metrics, all points in one compiled call;
 * :class:`~geardyn.models.BacklashMesh`: event-driven exact propagation with shooting
@@ -234,19 +234,24 @@ def _key(arrays: tuple[NDArray[Any], ...]) -> bytes:
 
 
 PARALLEL_POINTS = 20000
-"""Batches at least this large run on several threads (smaller ones: thread start-up and a
-loaded machine cost more than they gain; measured in ``benchmarks/bench_engine.py``)."""
+"""Batches at least this large run on several threads: about 0.1 s of kernel on one core here,
+far above the pool's start-up (well under a millisecond), so the threads pay off even on a
+loaded machine; smaller batches run in one call."""
 
 
 def threads() -> int:
-    """Threads for a large batch: NUMBA_NUM_THREADS (numba's own setting, honoured here too),
-    else the CPU count."""
+    """Threads for a large batch: NUMBA_NUM_THREADS (numba's setting, honoured here too), else
+    the CPUs this process may run on (numba's default: the affinity mask, as under taskset, a
+    cpuset or a batch scheduler), else the CPU count."""
     import os
 
     env = os.environ.get("NUMBA_NUM_THREADS")
     if env and env.isdigit():
         return int(env)
-    return os.cpu_count() or 1
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # no affinity mask on this platform
+        return os.cpu_count() or 1
 
 
 def linear_batch(arrays: LinearArrays, rates: ArrayLike) -> FloatArray:
