@@ -188,6 +188,9 @@ def test_json_schema_knows_the_gearbox_arrays() -> None:
     data = tomllib.loads(PAIR_BOX)
     data["meshes"][0]["single_pair_stiffness"] = "250 N/um"  # applies to 'rectangular' only
     assert list(v.iter_errors(data))
+    data = tomllib.loads((EXAMPLES / "two-stage.toml").read_text(encoding="utf-8"))
+    data["shafts"][0]["stiffness"] = "2e4 N*m"  # a torque, not per angle (the loader agrees)
+    assert list(v.iter_errors(data))
 
 
 def test_mesh_error_names_its_entry_once() -> None:

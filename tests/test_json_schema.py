@@ -88,6 +88,7 @@ BAD = {
     "negative integer": ("[sweep]\norders = 0", None),
     "choice": ("[stiffness]\nmodel = 'magic'", None),
     "speed in Hz": ("[sweep]\npoints = 10", ("speed", "speed", "50 Hz")),
+    "torque per radian": ("", ("load", "torque", "70 N*m/rad")),
     "range with one value": ("", ("speed", "range", ["1000 rpm"])),
     "key of another stiffness model": ("[stiffness]\nmodel = 'constant'\nmatch = 'mean'", None),
     "key of a non-default model only": ("[stiffness]\nsingle_pair_stiffness = '80 N/um'", None),

@@ -55,6 +55,12 @@ ROTATION_PATTERN = "|".join(
 )
 """A speed string must name a rotation unit (the case loader refuses Hz and 1/s: pint reads
 them as rad/s); the same rule as :data:`geardyn.io._spec._ROTATION`, without inline flags."""
+PER_ANGLE_PATTERN = (
+    r"/\s*\(?\s*(m?rad|deg|degree|rev|revolution|turn|cycle|arcmin|arcsec|°)|rad\*\*-1|rad\^-1"
+)
+"""A unit per angle (N·m/rad, N·m/deg, N·m/rev, N·m·rad⁻¹): a torsional stiffness has one, a
+torque has none. The loader decides from pint's root units (:func:`geardyn.units.parse_quantity`);
+this text rule covers the forms it accepts, for an editor."""
 
 
 def _si_unit(s: Spec) -> str:
@@ -126,6 +132,17 @@ def _quantity(s: Spec) -> dict[str, Any]:
             "type": "string",
             "allOf": [{"pattern": QUANTITY_PATTERN}, {"pattern": ROTATION_PATTERN}],
         }
+    elif s.dimension == "torsional_stiffness":
+        string = {
+            "type": "string",
+            "allOf": [{"pattern": QUANTITY_PATTERN}, {"pattern": PER_ANGLE_PATTERN}],
+        }
+    elif s.dimension == "torque":
+        string = {
+            "type": "string",
+            "pattern": QUANTITY_PATTERN,
+            "not": {"pattern": PER_ANGLE_PATTERN},
+        }
     else:
         string = {"type": "string", "pattern": QUANTITY_PATTERN}
     string["maxLength"] = MAX_STRING
@@ -151,6 +168,10 @@ def _describe(s: Spec, name: str) -> str:
             text += f"{_si_unit(s)} (SI)."
         if s.dimension == "angular_speed":
             text += " A speed string names a rotation unit (rpm, rad/s, rev/s, deg/s), not Hz."
+        if s.dimension == "torsional_stiffness":
+            text += " Per angle (N*m/rad, N*m/deg): N*m alone is a torque."
+        if s.dimension == "torque":
+            text += " Not per angle (N*m/rad is a torsional stiffness)."
     if s.kind == "quantity_range":
         text += " Two values, [low, high], low < high."
     r = range_text(s)

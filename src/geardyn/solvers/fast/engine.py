@@ -233,10 +233,11 @@ def _key(arrays: tuple[NDArray[Any], ...]) -> bytes:
     return h.digest()
 
 
-PARALLEL_POINTS = 20000
-"""Batches at least this large run on several threads: about 0.1 s of kernel on one core here,
-far above the pool's start-up (well under a millisecond), so the threads pay off even on a
-loaded machine; smaller batches run in one call."""
+PARALLEL_POINTS = 5000
+"""Batches at least this large run on several threads; smaller ones in one call. Two threads
+against one on this project's 2-core machine (12-24, medians, three rounds, README KuboMesh):
+1.3–1.7× at 5,000 points, 1.5–1.7× at 10,000, 1.8× at 20,000; at 2,000 anywhere from 0.5 to
+1.4× (a loaded machine), below 1,000 slower."""
 
 
 def threads() -> int:
