@@ -21,11 +21,10 @@ def test_the_default_case_needs_the_linear_and_backlash_kernels() -> None:
     assert kernels_for(_load("default")) == ["linear", "backlash"]
 
 
-def test_a_long_sweep_needs_no_kernel_of_its_own(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_long_sweep_needs_no_kernel_of_its_own() -> None:
     """From PARALLEL_POINTS speeds the linear kernel runs on several threads
     (engine.run_linear), the same kernel: nothing more to compile or announce (there was a
     threads group until 12-24)."""
-    monkeypatch.setenv("NUMBA_NUM_THREADS", "2")
     long = _with_points(_load("default"), PARALLEL_POINTS)
     assert kernels_for(long) == ["linear", "backlash"]
 

@@ -513,12 +513,17 @@ def test_a_bad_initial_state_is_refused_naming_it(bad: list[float]) -> None:
 def test_import_geardyn_loads_no_heavy_module() -> None:
     # Issue 10 item 4: `import geardyn` stays light (scipy, pint, numba, matplotlib, sympy and
     # dask are imported by the functions that use them).
-    code = (
-        "import sys, geardyn\n"
-        "heavy = ('scipy', 'pint', 'numba', 'matplotlib', 'sympy', 'dask', 'tqdm')\n"
-        "print(sorted({m.split('.')[0] for m in sys.modules if m.split('.')[0] in heavy}))"
+    assert _heavy_after("import geardyn\n") == "[]"
+
+
+def _heavy_after(code: str) -> str:
+    """The heavy packages a fresh interpreter has imported after running *code*."""
+    heavy = ("scipy", "pint", "numba", "matplotlib", "sympy", "dask", "tqdm")
+    report = (
+        "import sys\n"
+        f"print(sorted({{m.split('.')[0] for m in sys.modules if m.split('.')[0] in {heavy!r}}}))"
     )
-    assert run_python(code).stdout.strip() == "[]"
+    return str(run_python(code + report).stdout.strip())
 
 
 @pytest.mark.parametrize("argv", [["info", "default"], ["schema"], ["--version"]])
@@ -530,17 +535,15 @@ def test_light_commands_load_no_heavy_module(argv: list[str]) -> None:
     # start-up case, 12-24, medians of 5 on this project's 2-core machine). Timings vary with
     # the machine; what this test holds fixed is their cause, the heavy imports.
     code = (
-        "import sys, io, contextlib\n"
+        "import io, contextlib\n"
         "from geardyn.cli import main\n"
         "with contextlib.redirect_stdout(io.StringIO()):\n"
         "    try:\n"
         f"        main({argv!r})\n"
         "    except SystemExit:\n"
         "        pass\n"
-        "heavy = ('scipy', 'pint', 'numba', 'matplotlib', 'sympy', 'dask', 'tqdm')\n"
-        "print(sorted({m.split('.')[0] for m in sys.modules if m.split('.')[0] in heavy}))"
     )
-    assert run_python(code).stdout.strip() == "[]"
+    assert _heavy_after(code) == "[]"
 
 
 def test_quick_units_match_pint() -> None:

@@ -10,6 +10,7 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import numba
 import pytest
@@ -111,13 +112,19 @@ print(json.dumps({"hits": len(_floquet.piecewise_monodromy.stats.cache_hits)}))
 """
 
 
-def _probe(src: Path, cache: Path) -> dict[str, int]:
+def _run(src: Path, cache: Path, code: str) -> dict[str, Any]:
+    """The JSON that *code* prints last, run in a fresh interpreter on the package copy *src*
+    with its own numba cache *cache*."""
     env = {"PYTHONPATH": str(src), "NUMBA_CACHE_DIR": str(cache), "PATH": "/usr/bin:/bin"}
     out = subprocess.run(
-        [sys.executable, "-c", _PROBE], env=env, capture_output=True, text=True, check=True
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
     )
-    result: dict[str, int] = json.loads(out.stdout.strip().splitlines()[-1])
+    result: dict[str, Any] = json.loads(out.stdout.strip().splitlines()[-1])
     return result
+
+
+def _probe(src: Path, cache: Path) -> dict[str, Any]:
+    return _run(src, cache, _PROBE)
 
 
 @pytest.mark.parametrize("symlinked", [False, True])
@@ -161,13 +168,9 @@ def test_cached_sees_an_index_stale_for_its_own_file(tmp_path: Path) -> None:
     src = tmp_path / "src"
     shutil.copytree(ROOT, src / "geardyn", ignore=shutil.ignore_patterns("__pycache__"))
     cache = tmp_path / "cache"
-    env = {"PYTHONPATH": str(src), "NUMBA_CACHE_DIR": str(cache), "PATH": "/usr/bin:/bin"}
 
     def cached() -> bool:
-        out = subprocess.run(
-            [sys.executable, "-c", _CACHED], env=env, capture_output=True, text=True, check=True
-        )
-        return bool(json.loads(out.stdout.strip().splitlines()[-1])["cached"])
+        return bool(_run(src, cache, _CACHED)["cached"])
 
     assert not cached()
     assert _probe(src, cache)["hits"] == 0  # compiled

@@ -66,7 +66,7 @@ def cmd_warm(args: argparse.Namespace) -> int:
     from .commands import _say
 
     names = list(dict.fromkeys(args.groups)) or list(GROUPS)
-    if "threads" in names and "threads" not in GROUPS:
+    if "threads" in names:  # a group until 12-24
         _say(
             "note: 'threads' is no longer a kernel group (large batches run the linear "
             "kernel on several threads): nothing to compile for it"

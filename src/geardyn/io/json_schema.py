@@ -62,6 +62,20 @@ PER_ANGLE_PATTERN = (
 torque has none. The loader decides from pint's root units (:func:`geardyn.units.parse_quantity`);
 this text rule covers the forms it accepts, for an editor."""
 
+_UNIT_RULES: dict[str, dict[str, Any]] = {
+    "angular_speed": {"allOf": [{"pattern": ROTATION_PATTERN}]},
+    "torsional_stiffness": {"allOf": [{"pattern": PER_ANGLE_PATTERN}]},
+    "torque": {"not": {"pattern": PER_ANGLE_PATTERN}},
+}
+"""What a quantity string of these dimensions must (or must not) name besides its number and
+unit: the loader's rules that pint's dimensions alone do not make."""
+_UNIT_NOTES = {
+    "angular_speed": " A speed string names a rotation unit (rpm, rad/s, rev/s, deg/s), not Hz.",
+    "torsional_stiffness": " Per angle (N*m/rad, N*m/deg): N*m alone is a torque.",
+    "torque": " Not per angle (N*m/rad is a torsional stiffness).",
+}
+"""The same rules, said in the description an editor shows."""
+
 
 def _si_unit(s: Spec) -> str:
     """The SI unit a bare number stands for (``geardyn.units.DIMENSIONS``)."""
@@ -127,24 +141,8 @@ def _quantity(s: Spec) -> dict[str, Any]:
     """One quantity: a number in SI (with the bounds in SI) or a string with a unit."""
     if s.dimension == "dimensionless":
         string: dict[str, Any] = {"type": "string", "pattern": DIMENSIONLESS_PATTERN}
-    elif s.dimension == "angular_speed":
-        string = {
-            "type": "string",
-            "allOf": [{"pattern": QUANTITY_PATTERN}, {"pattern": ROTATION_PATTERN}],
-        }
-    elif s.dimension == "torsional_stiffness":
-        string = {
-            "type": "string",
-            "allOf": [{"pattern": QUANTITY_PATTERN}, {"pattern": PER_ANGLE_PATTERN}],
-        }
-    elif s.dimension == "torque":
-        string = {
-            "type": "string",
-            "pattern": QUANTITY_PATTERN,
-            "not": {"pattern": PER_ANGLE_PATTERN},
-        }
     else:
-        string = {"type": "string", "pattern": QUANTITY_PATTERN}
+        string = {"type": "string", "pattern": QUANTITY_PATTERN, **_UNIT_RULES.get(s.dimension, {})}
     string["maxLength"] = MAX_STRING
     number: dict[str, Any] = {"type": "number", **_bounds(s)}
     return {"anyOf": [string, number]}
@@ -166,12 +164,7 @@ def _describe(s: Spec, name: str) -> str:
             article = "An" if what[:1] in "aeiou" else "A"
             text += f" {article} {what}: a string with a unit ({unit}), or a number in "
             text += f"{_si_unit(s)} (SI)."
-        if s.dimension == "angular_speed":
-            text += " A speed string names a rotation unit (rpm, rad/s, rev/s, deg/s), not Hz."
-        if s.dimension == "torsional_stiffness":
-            text += " Per angle (N*m/rad, N*m/deg): N*m alone is a torque."
-        if s.dimension == "torque":
-            text += " Not per angle (N*m/rad is a torsional stiffness)."
+        text += _UNIT_NOTES.get(s.dimension, "")
     if s.kind == "quantity_range":
         text += " Two values, [low, high], low < high."
     r = range_text(s)

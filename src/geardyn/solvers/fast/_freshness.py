@@ -106,9 +106,9 @@ def cache_dir(py_file: str | Path) -> Path | None:
     return None if probe is None else Path(probe.cache_path)
 
 
-def indexed(py_file: str | Path, kernel: str) -> bool:
-    """Is there an index of numba's cache of *py_file* for its function *kernel* (a qualified
-    name, ``"linear_batch"``) that numba would load: one written by this numba and Python for
+def indexed(py_file: str | Path, kernels: Iterable[str]) -> bool:
+    """Has each of the functions *kernels* of *py_file* (qualified names, ``"linear_batch"``)
+    an index in numba's cache that numba would load: one written by this numba and Python for
     the file as it is now, with entries? (numba stamps an index with its own file's content,
     and keeps the index of a kernel whose line moved beside the new one.) Each candidate is
     read by numba's own index reader; one it cannot read counts as absent."""
@@ -123,15 +123,18 @@ def indexed(py_file: str | Path, kernel: str) -> bool:
     except (AttributeError, OSError, IndexError):
         return False
     where = Path(probe.cache_path)
-    for index in where.glob(f"{Path(py_file).stem}.{kernel}-*.{python}.nbi"):
+
+    def loads(index: Path) -> bool:
         try:
             reader = IndexDataCacheFile(str(where), index.name[:-4], stamp)  # type: ignore[no-untyped-call]
-            entries = reader._load_index()  # type: ignore[no-untyped-call]
+            return bool(reader._load_index())  # type: ignore[no-untyped-call]
         except Exception:  # best effort: any index it cannot read counts as absent
-            continue
-        if entries:
-            return True
-    return False
+            return False
+
+    stem = Path(py_file).stem
+    return all(
+        any(loads(i) for i in where.glob(f"{stem}.{kernel}-*.{python}.nbi")) for kernel in kernels
+    )
 
 
 def _check(module: str, *, imported: bool) -> tuple[Path, str, bool] | None:

@@ -79,8 +79,7 @@ def cached(group: str) -> bool:
     from ._freshness import indexed, is_fresh
 
     module, kernels = GROUPS[group]
-    py = _HERE / f"{module}.py"
-    if not all(indexed(py, kernel) for kernel in kernels):
+    if not indexed(_HERE / f"{module}.py", kernels):
         return False
     return is_fresh(f"solvers.fast.{module}")
 
